@@ -1,0 +1,3 @@
+add_executable(interlock interlock.cc)
+target_link_libraries(interlock interlock_coupling interlock_fem interlock_dem)
+interlock_setup_target(interlock)

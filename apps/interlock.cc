@@ -1,0 +1,133 @@
+// The `interlock` executable: parse the command line and the .prm file, dispatch to a scenario
+// (a library function), report. No scenario logic lives here.
+
+#include <coupling/coupling_info.h>
+#include <dem/granular_box.h>
+#include <dem/parameters.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+namespace
+{
+  const char *usage = "Usage: interlock FILE.prm           run the scenario in FILE.prm\n"
+                      "       interlock --check FILE.prm   validate FILE.prm without running\n"
+                      "       interlock --print-parameters print every entry with default and documentation\n"
+                      "       interlock --version          versions of Interlock and its libraries\n";
+
+  void declare_all(dealii::ParameterHandler &prm)
+  {
+    prm.declare_entry("Scenario", "granular box", dealii::Patterns::Selection("granular box"),
+                      "What to run. 'granular box': spheres in a box of walls (pour, settle, "
+                      "compress), the DEM example. Direct shear, tensile test and coupled "
+                      "scenarios come with later issues.");
+    interlock::dem::GranularBoxParameters::declare(prm);
+  }
+
+  /** The part of a deal.II exception a user needs: the "Additional information" text. */
+  std::string user_message(const std::exception &e)
+  {
+    std::string text = e.what();
+    const std::string marker = "Additional information:";
+    if (const auto pos = text.find(marker); pos != std::string::npos)
+    {
+      text = text.substr(pos + marker.size());
+      if (const auto stack = text.find("Stacktrace:"); stack != std::string::npos)
+        text = text.substr(0, stack);
+    }
+    const auto first = text.find_first_not_of(" \n\t");
+    const auto last  = text.find_last_not_of(" \n\t-");
+    return first == std::string::npos ? text : text.substr(first, last - first + 1);
+  }
+
+  /** Parse @p file; throws std::runtime_error with a message that names the file and line. */
+  void parse(dealii::ParameterHandler &prm, const std::string &file)
+  {
+    if (!std::filesystem::exists(file))
+      throw std::runtime_error("Input file '" + file + "' does not exist.");
+    try
+    {
+      prm.parse_input(file, "", /*skip_undefined=*/false, /*assert_mandatory_entries_are_found=*/false);
+    }
+    catch (const std::exception &e)
+    {
+      throw std::runtime_error("Input file '" + file + "': " + user_message(e) +
+                               "\n(`interlock --print-parameters` lists every valid entry.)");
+    }
+  }
+} // namespace
+
+int main(int argc, char **argv)
+{
+  try
+  {
+    dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+
+    const std::string first = argc > 1 ? argv[1] : "";
+    if (argc < 2 || first == "--help" || first == "-h")
+    {
+      std::cout << usage;
+      return argc < 2 ? 2 : 0;
+    }
+    if (first == "--version")
+    {
+      std::cout << "interlock 0.1.0\n" << interlock::coupling::describe_build();
+      return 0;
+    }
+
+    dealii::ParameterHandler prm;
+    declare_all(prm);
+    if (first == "--print-parameters")
+    {
+      prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
+      return 0;
+    }
+
+    const bool        check_only = (first == "--check");
+    const std::string file       = check_only ? (argc > 2 ? argv[2] : "") : first;
+    if (file.empty() || file[0] == '-')
+    {
+      std::cerr << "interlock: unknown option or missing file '" << file << "'.\n" << usage;
+      return 2;
+    }
+    AssertThrow(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1,
+                dealii::ExcMessage("The granular-box scenario runs on one MPI rank (threads: "
+                                   "Simulation/Threads); start it without mpirun."));
+
+    parse(prm, file);
+    interlock::dem::GranularBoxParameters parameters;
+    parameters.parse(prm);
+    const std::string input_dir = std::filesystem::path(file).parent_path().string();
+
+    if (check_only)
+    {
+      // Build and set up the system too: that runs every check a real run does before it
+      // writes anything (time step, overlaps, spheres outside the walls).
+      auto sim = interlock::dem::build_granular_box(parameters, input_dir);
+      sim->setup();
+      std::cout << "interlock: " << file << " is valid (" << sim->spheres().size()
+                << " spheres, critical time step " << sim->critical_time_step() << " s).\n";
+      return 0;
+    }
+
+    std::ostringstream used;
+    prm.print_parameters(used, dealii::ParameterHandler::PRM);
+    interlock::dem::run_granular_box(parameters, input_dir, used.str(), std::cout);
+  }
+  catch (const std::exception &e)
+  {
+    std::cerr << "\ninterlock: error: " << user_message(e) << std::endl;
+    return 1;
+  }
+  catch (...)
+  {
+    std::cerr << "\ninterlock: unknown error." << std::endl;
+    return 1;
+  }
+  return 0;
+}

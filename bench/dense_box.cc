@@ -1,0 +1,65 @@
+// Timing driver for bench/dense_box.sh: builds the granular-box system of a .prm, runs the
+// settling steps, then times the measured steps and prints ns per particle-step. Not a test.
+//
+//   dense_box_bench FILE.prm [settle_steps=20000] [timed_steps=10000]
+
+#include <dem/granular_box.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+int main(int argc, char **argv)
+{
+  try
+  {
+    dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+    if (argc < 2)
+    {
+      std::cerr << "usage: dense_box_bench FILE.prm [settle_steps] [timed_steps]\n";
+      return 2;
+    }
+    const unsigned long settle = argc > 2 ? std::stoul(argv[2]) : 20000;
+    const unsigned long timed  = argc > 3 ? std::stoul(argv[3]) : 10000;
+
+    dealii::ParameterHandler prm;
+    prm.declare_entry("Scenario", "granular box", dealii::Patterns::Anything());
+    interlock::dem::GranularBoxParameters::declare(prm);
+    prm.parse_input(argv[1], "", false, false);
+    interlock::dem::GranularBoxParameters parameters;
+    parameters.parse(prm);
+
+    const int threads = interlock::dem::set_threads(parameters.simulation.threads);
+    auto sim = interlock::dem::build_granular_box(parameters, std::filesystem::path(argv[1]).parent_path());
+    sim->setup();
+    sim->run_steps(settle);
+    const auto start = std::chrono::steady_clock::now();
+    sim->run_steps(timed);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double n = static_cast<double>(sim->spheres().size());
+
+    // Memory: resident set after the run (Linux), and what the arrays hold.
+    long rss_kb = 0;
+    std::ifstream status("/proc/self/status");
+    for (std::string line; std::getline(status, line);)
+      if (line.rfind("VmRSS:", 0) == 0)
+        rss_kb = std::stol(line.substr(6));
+
+    std::cout << "spheres " << sim->spheres().size() << " threads " << threads << " timed_steps " << timed
+              << " seconds " << seconds << " ns_per_particle_step " << 1e9 * seconds / (n * timed)
+              << " rebuilds " << sim->n_neighbor_rebuilds() << " pairs " << sim->n_candidate_pairs()
+              << " bytes_per_sphere_arrays " << sim->memory_consumption() / n
+              << " bytes_per_sphere_rss " << 1024. * rss_kb / n
+              << " kinetic_J " << sim->energies().kinetic() << '\n';
+  }
+  catch (const std::exception &e)
+  {
+    std::cerr << "dense_box_bench: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,19 @@
+# interlock_dem: the DEM engine. Uses deal.II base utilities only (ParameterHandler,
+# exceptions, Utilities) — no FE/LAC/grid headers, so it compiles fast.
+add_library(interlock_dem STATIC
+  contact_laws.cc
+  contact_model.cc
+  measurements.cc
+  neighbor_search.cc
+  output.cc
+  parameters.cc
+  granular_box.cc
+  particle_io.cc
+  progress.cc
+  simulation.cc
+  sphere_set.cc
+  wall.cc
+)
+target_include_directories(interlock_dem PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(interlock_dem OpenMP::OpenMP_CXX)
+interlock_setup_target(interlock_dem)

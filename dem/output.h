@@ -1,0 +1,64 @@
+#ifndef interlock_dem_output_h
+#define interlock_dem_output_h
+
+#include <dem/simulation.h>
+
+#include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace interlock::dem
+{
+  /**
+   * Writes the particle and wall state as VTK XML unstructured grids (.vtu, base64 binary) and
+   * keeps a ParaView time series (.pvd) for each. Open `particles.pvd` in ParaView and apply a
+   * Glyph filter (sphere, scale by "radius", factor 2) to see the spheres.
+   */
+  class VtuSeriesWriter
+  {
+  public:
+    /** Files go to @p directory, named particles_NNNNN.vtu and walls_NNNNN.vtu. */
+    explicit VtuSeriesWriter(const std::string &directory);
+
+    /** Write one snapshot of @p simulation and update both .pvd files. */
+    void write(const Simulation &simulation);
+
+    /** The .pvd files, for renaming when a run fails. */
+    std::vector<std::string> series_files() const;
+
+  private:
+    std::string                             directory_;
+    unsigned int                            index_ = 0;
+    std::vector<std::pair<double, std::string>> particle_files_, wall_files_;
+  };
+
+  /** Write a .pvd collection of (time, file) pairs. */
+  void write_pvd(const std::string &path, const std::vector<std::pair<double, std::string>> &files);
+
+  /** Write the spheres of @p simulation as a .vtu. */
+  void write_particles_vtu(const std::string &path, const Simulation &simulation);
+
+  /** Write the walls of @p simulation as a .vtu (polygons, with force per wall). */
+  void write_walls_vtu(const std::string &path, const Simulation &simulation);
+
+  /**
+   * A CSV time series with a fixed header: each column names its unit (`time_s`, `fx_N`).
+   * Rows are flushed as written, so a long run can be watched.
+   */
+  class CsvSeries
+  {
+  public:
+    CsvSeries(const std::string &path, const std::vector<std::string> &columns);
+    void add_row(const std::vector<double> &values);
+    const std::string &path() const { return path_; }
+    void close() { file_.close(); }
+
+  private:
+    std::string   path_;
+    std::size_t   n_columns_;
+    std::ofstream file_;
+  };
+} // namespace interlock::dem
+
+#endif

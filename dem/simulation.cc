@@ -1,0 +1,651 @@
+#include <dem/simulation.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace interlock::dem
+{
+  using dealii::ExcMessage;
+
+  namespace
+  {
+    /** A number as a user reads it in a message: three significant digits. */
+    std::string fmt(const double x)
+    {
+      char buffer[32];
+      std::snprintf(buffer, sizeof(buffer), "%.3g", x);
+      return buffer;
+    }
+  } // namespace
+
+  Simulation::Simulation(const ContactModel &contacts, const SimulationSettings &settings)
+    : contacts_(contacts)
+    , settings_(settings)
+  {}
+
+  void Simulation::setup()
+  {
+    AssertThrow(spheres_.size() > 0, ExcMessage("The system has no spheres: nothing to simulate."));
+    AssertThrow(settings_.time_step > 0.,
+                ExcMessage("Simulation/Time step must be positive, got " +
+                           fmt(settings_.time_step) + " s."));
+    AssertThrow(settings_.local_damping >= 0. && settings_.local_damping < 1.,
+                ExcMessage("Contact/Local damping must lie in [0, 1), got " +
+                           fmt(settings_.local_damping) + "."));
+    for (std::size_t i = 0; i < spheres_.size(); ++i)
+    {
+      AssertThrow(spheres_.radius[i] > 0. && std::isfinite(spheres_.radius[i]),
+                  ExcMessage("Sphere " + std::to_string(spheres_.global_id[i]) +
+                             " has a non-positive radius (" + fmt(spheres_.radius[i]) +
+                             " m). Radii must be > 0."));
+      AssertThrow(spheres_.mass[i] > 0. && std::isfinite(spheres_.mass[i]),
+                  ExcMessage("Sphere " + std::to_string(spheres_.global_id[i]) +
+                             " has a non-positive mass: check Particles/Density (> 0 kg/m^3)."));
+      AssertThrow(is_finite(spheres_.position[i]) && is_finite(spheres_.velocity[i]),
+                  ExcMessage("Sphere " + std::to_string(spheres_.global_id[i]) +
+                             " has a non-finite position or velocity."));
+    }
+
+    if (settings_.skin <= 0.)
+    {
+      const double r_min = *std::min_element(spheres_.radius.begin(), spheres_.radius.end());
+      settings_.skin     = 0.5 * r_min;
+    }
+
+    estimate_critical_time_step();
+    AssertThrow(settings_.time_step <= settings_.time_step_safety * critical_step_,
+                ExcMessage("Simulation/Time step = " + fmt(settings_.time_step) +
+                           " s exceeds Simulation/Time step safety (" +
+                           fmt(settings_.time_step_safety) + ") x the critical step " +
+                           fmt(critical_step_) + " s (" + critical_origin_ +
+                           "). Set Time step <= " +
+                           fmt(settings_.time_step_safety * critical_step_) + " s."));
+
+    rebuild_neighbor_lists();
+    check_initial_state();
+    if (contacts_.kind == ContactLawKind::linear)
+      compute_forces(contacts_.linear_sphere, contacts_.linear_wall, Kick::none);
+    else
+      compute_forces(contacts_.hertz_sphere, contacts_.hertz_wall, Kick::none);
+    is_set_up_      = true;
+    initial_energy_ = energies().total();
+  }
+
+  void Simulation::estimate_critical_time_step()
+  {
+    critical_step_ = std::numeric_limits<double>::max();
+    std::ostringstream origin;
+    for (std::size_t i = 0; i < spheres_.size(); ++i)
+    {
+      if (spheres_.fixed[i])
+        continue;
+      const unsigned int mat = spheres_.material[i];
+      const double       m   = spheres_.mass[i];
+      const double       r   = spheres_.radius[i];
+      if (contacts_.kind == ContactLawKind::linear)
+      {
+        double kn = contacts_.linear_wall[mat].normal_stiffness;
+        double kt = contacts_.linear_wall[mat].tangential_stiffness;
+        for (unsigned int b = 0; b < contacts_.n_materials; ++b)
+        {
+          kn = std::max(kn, contacts_.linear_sphere[mat * contacts_.n_materials + b].normal_stiffness);
+          kt = std::max(kt, contacts_.linear_sphere[mat * contacts_.n_materials + b].tangential_stiffness);
+        }
+        // Translation sqrt(m/k_n); rotation sqrt(I/(k_t r^2)) = sqrt(0.4 m / k_t).
+        const double dt_n = kn > 0. ? std::sqrt(m / kn) : std::numeric_limits<double>::max();
+        const double dt_r = kt > 0. ? std::sqrt(0.4 * m / kt) : std::numeric_limits<double>::max();
+        const double dt   = std::min(dt_n, dt_r);
+        if (dt < critical_step_)
+        {
+          critical_step_ = dt;
+          origin.str("");
+          origin << (dt_n <= dt_r ? "sqrt(m/k_n)" : "sqrt(I/(k_t r^2))") << " of sphere "
+                 << spheres_.global_id[i];
+        }
+      }
+      else
+      {
+        // Rayleigh step pi r sqrt(rho/G) / (0.1631 nu + 0.8766).
+        const ElasticMaterial &e   = contacts_.elastic[mat];
+        const double           rho = m / (4. / 3. * M_PI * r * r * r);
+        const double           G   = e.young / (2. * (1. + e.poisson));
+        const double dt = M_PI * r * std::sqrt(rho / G) / (0.1631 * e.poisson + 0.8766);
+        if (dt < critical_step_)
+        {
+          critical_step_ = dt;
+          origin.str("");
+          origin << "Rayleigh step of sphere " << spheres_.global_id[i];
+        }
+      }
+    }
+    critical_origin_ = origin.str();
+  }
+
+  void Simulation::check_initial_state()
+  {
+    double      worst = 0.;
+    std::string where;
+    for (std::size_t i = 0; i < spheres_.size(); ++i)
+      for (std::uint32_t p = pair_offset_[i]; p < pair_offset_[i + 1]; ++p)
+      {
+        const std::uint32_t j       = pair_partner_[p];
+        const double        overlap = spheres_.radius[i] + spheres_.radius[j] -
+                               norm(spheres_.position[j] - spheres_.position[i]);
+        const double ratio = overlap / std::min(spheres_.radius[i], spheres_.radius[j]);
+        if (ratio > worst)
+        {
+          worst = ratio;
+          where = "spheres " + std::to_string(spheres_.global_id[i]) + " and " +
+                  std::to_string(spheres_.global_id[j]);
+        }
+      }
+    AssertThrow(worst <= settings_.max_initial_overlap,
+                ExcMessage("Spheres overlap heavily at the start: " + where + " overlap by " +
+                           fmt(100. * worst) + " % of the smaller radius (limit " +
+                           fmt(100. * settings_.max_initial_overlap) +
+                           " %). Check the particle input (units must be metres) or spread the "
+                           "spheres out."));
+  }
+
+  void Simulation::rebuild_neighbor_lists()
+  {
+    const std::size_t n = spheres_.size();
+
+    // Contact history to carry over: (owner gid-free key by local index) -> xi, for pairs and
+    // wall contacts that were in contact. Local indices change if the spheres are re-sorted.
+    std::vector<std::uint32_t> new_of_old(n);
+    for (std::size_t i = 0; i < n; ++i)
+      new_of_old[i] = static_cast<std::uint32_t>(i);
+
+    search_.bin(spheres_.position, spheres_.radius, settings_.skin);
+    if (settings_.sort_for_locality)
+    {
+      const std::vector<std::uint32_t> order = search_.locality_order();
+      spheres_.permute(order);
+      for (std::size_t k = 0; k < n; ++k)
+        new_of_old[order[k]] = static_cast<std::uint32_t>(k);
+      search_.bin(spheres_.position, spheres_.radius, settings_.skin);
+    }
+
+    // Old active histories, in rows by (new) first index: (partner, xi).
+    std::vector<std::uint32_t> old_offset(n + 1, 0), old_partner;
+    std::vector<Vec3>          old_xi;
+    {
+      std::vector<std::uint32_t> a, b;
+      std::vector<Vec3>          xi;
+      for (std::size_t p = 0; p < pair_partner_.size(); ++p)
+        if (norm_square(pair_xi_[p]) > 0.)
+        {
+          a.push_back(new_of_old[pair_owner_[p]]);
+          b.push_back(new_of_old[pair_partner_[p]]);
+          xi.push_back(pair_xi_[p]);
+        }
+      for (const std::uint32_t i : a)
+        ++old_offset[i + 1];
+      for (std::size_t i = 0; i < n; ++i)
+        old_offset[i + 1] += old_offset[i];
+      old_partner.resize(a.size());
+      old_xi.resize(a.size());
+      std::vector<std::uint32_t> fill(old_offset.begin(), old_offset.end() - 1);
+      for (std::size_t k = 0; k < a.size(); ++k)
+      {
+        old_partner[fill[a[k]]] = b[k];
+        old_xi[fill[a[k]]++]    = xi[k];
+      }
+    }
+    auto find_old = [&](const std::uint32_t i, const std::uint32_t j, Vec3 &xi) {
+      for (std::uint32_t k = old_offset[i]; k < old_offset[i + 1]; ++k)
+        if (old_partner[k] == j)
+        {
+          xi = old_xi[k];
+          return true;
+        }
+      return false;
+    };
+
+    NeighborSearch::PairRows rows;
+    search_.find_pairs(spheres_.position, spheres_.radius, rows);
+    pair_offset_.swap(rows.offset);
+    pair_partner_.swap(rows.partner);
+    const std::size_t n_pairs = pair_partner_.size();
+    pair_owner_.resize(n_pairs);
+    pair_xi_.assign(n_pairs, Vec3{});
+    pair_force_.assign(n_pairs, PairForce{});
+    pair_active_.assign(n_pairs, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t p = pair_offset_[i]; p < pair_offset_[i + 1]; ++p)
+      {
+        pair_owner_[p]        = static_cast<std::uint32_t>(i);
+        const std::uint32_t j = pair_partner_[p];
+        // The old pair may be stored from either side; a reversed pair's xi changes sign.
+        Vec3 xi;
+        if (find_old(static_cast<std::uint32_t>(i), j, xi))
+          pair_xi_[p] = xi;
+        else if (find_old(j, static_cast<std::uint32_t>(i), xi))
+          pair_xi_[p] = -xi;
+      }
+
+    // Transposed rows: for each sphere, the pairs in which it is the partner.
+    partner_offset_.assign(n + 1, 0);
+    for (const std::uint32_t j : pair_partner_)
+      ++partner_offset_[j + 1];
+    for (std::size_t i = 0; i < n; ++i)
+      partner_offset_[i + 1] += partner_offset_[i];
+    partner_pair_.resize(n_pairs);
+    {
+      std::vector<std::uint32_t> fill(partner_offset_.begin(), partner_offset_.end() - 1);
+      for (std::size_t p = 0; p < n_pairs; ++p)
+        partner_pair_[fill[pair_partner_[p]]++] = static_cast<std::uint32_t>(p);
+    }
+
+    // Sphere–wall candidates (walls are few: a direct test of each).
+    std::vector<std::uint32_t> old_wall_offset(n + 1, 0), old_wall_index;
+    std::vector<Vec3>          old_wall_xi;
+    {
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> key;
+      std::vector<Vec3>                                    xi;
+      for (std::size_t i_old = 0; i_old + 1 < wall_offset_.size(); ++i_old)
+        for (std::uint32_t k = wall_offset_[i_old]; k < wall_offset_[i_old + 1]; ++k)
+          if (norm_square(wall_xi_[k]) > 0.)
+          {
+            key.emplace_back(new_of_old[i_old], wall_index_[k]);
+            xi.push_back(wall_xi_[k]);
+          }
+      for (const auto &kv : key)
+        ++old_wall_offset[kv.first + 1];
+      for (std::size_t i = 0; i < n; ++i)
+        old_wall_offset[i + 1] += old_wall_offset[i];
+      old_wall_index.resize(key.size());
+      old_wall_xi.resize(key.size());
+      std::vector<std::uint32_t> fill(old_wall_offset.begin(), old_wall_offset.end() - 1);
+      for (std::size_t k = 0; k < key.size(); ++k)
+      {
+        old_wall_index[fill[key[k].first]] = key[k].second;
+        old_wall_xi[fill[key[k].first]++]  = xi[k];
+      }
+    }
+    wall_offset_.assign(n + 1, 0);
+    wall_index_.clear();
+    wall_xi_.clear();
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const Vec3   x   = spheres_.position[i];
+      const double cut = spheres_.radius[i] + settings_.skin;
+      for (std::uint32_t w = 0; w < walls_.size(); ++w)
+        if (norm_square(walls_[w].closest_point(x) - x) < cut * cut)
+        {
+          Vec3 xi;
+          for (std::uint32_t k = old_wall_offset[i]; k < old_wall_offset[i + 1]; ++k)
+            if (old_wall_index[k] == w)
+              xi = old_wall_xi[k];
+          wall_index_.push_back(w);
+          wall_xi_.push_back(xi);
+        }
+      wall_offset_[i + 1] = static_cast<std::uint32_t>(wall_index_.size());
+    }
+    wall_force_.assign(wall_index_.size(), Vec3{});
+    wall_point_.assign(wall_index_.size(), Vec3{});
+
+    spheres_.position_at_rebuild = spheres_.position;
+    wall_travel_since_rebuild_   = 0.;
+    max_displacement_            = 0.;
+    ++n_rebuilds_;
+  }
+
+  template <typename Law>
+  void Simulation::compute_forces(const std::vector<Law> &sphere_laws,
+                                  const std::vector<Law> &wall_laws, const Kick kick)
+  {
+    const double       dt        = settings_.time_step;
+    const unsigned int n_mat     = contacts_.n_materials;
+    const long         n_spheres = static_cast<long>(spheres_.size());
+
+    Vec3               *x     = spheres_.position.data();
+    Vec3               *v     = spheres_.velocity.data();
+    Vec3               *omega = spheres_.angular_velocity.data();
+    const double       *r     = spheres_.radius.data();
+    const double       *inv_m = spheres_.inv_mass.data();
+    const double       *inv_i = spheres_.inv_inertia.data();
+    const std::uint8_t *mat   = spheres_.material.data();
+    Vec3               *force  = spheres_.force.data();
+    Vec3               *torque = spheres_.torque.data();
+    // Local restrict pointers: through `this` the compiler must assume the stores below may
+    // alias the vectors' data pointers and reloads them in every iteration.
+    PairForce *__restrict pair_force           = pair_force_.data();
+    Vec3 *__restrict pair_xi                   = pair_xi_.data();
+    std::uint8_t *__restrict pair_active       = pair_active_.data();
+    const std::uint32_t *__restrict pair_offset  = pair_offset_.data();
+    const std::uint32_t *__restrict pair_partner = pair_partner_.data();
+    const std::uint32_t *__restrict partner_offset = partner_offset_.data();
+    const std::uint32_t *__restrict partner_pair   = partner_pair_.data();
+
+    double friction = 0., viscous = 0., local = 0.;
+
+    // Pass 1, per owner sphere: the forces of its pairs (rows are contiguous), summed for the
+    // owner in registers and stored per pair for the partner. No write conflicts.
+#pragma omp parallel for schedule(static) reduction(+ : friction, viscous)
+    for (long i = 0; i < n_spheres; ++i)
+    {
+      Vec3         f_sum, nf_sum;
+      const Vec3   xi_pos = x[i];
+      const double ri     = r[i];
+      for (std::uint32_t p = pair_offset[i]; p < pair_offset[i + 1]; ++p)
+      {
+        const std::uint32_t j    = pair_partner[p];
+        const Vec3          dx   = x[j] - xi_pos;
+        const double        d_sq = norm_square(dx);
+        const double        cut  = ri + r[j];
+        if (d_sq >= cut * cut)
+        {
+          if (pair_active[p]) // the contact just ended: forget its history
+          {
+            pair_active[p] = 0;
+            pair_xi[p]     = {};
+          }
+          continue;
+        }
+        const double d         = std::sqrt(d_sq);
+        const Vec3   normal    = (1. / d) * dx;
+        const Vec3   v_c       = v[j] - v[i] - cross(ri * omega[i] + r[j] * omega[j], normal);
+        const double inv_m_sum = inv_m[i] + inv_m[j];
+        const double m_eff     = inv_m_sum > 0. ? 1. / inv_m_sum : 0.;
+        ContactDissipation diss;
+        const Vec3 f  = contact_force(sphere_laws[mat[i] * n_mat + mat[j]], normal, cut - d,
+                                     ri * r[j] / cut, m_eff, v_c, dt, pair_xi[p], diss);
+        const Vec3 nf = cross(normal, f);
+        pair_force[p]  = {f, nf};
+        pair_active[p] = 1;
+        f_sum += f;
+        nf_sum += nf;
+        friction += diss.friction;
+        viscous += diss.viscous;
+      }
+      force[i]  = f_sum;
+      torque[i] = ri * nf_sum;
+    }
+
+    // Pass 2, per sphere: the pairs in which it is the partner (fixed order), wall contacts,
+    // gravity, local damping, then the kicks (and drift) of velocity Verlet.
+    const Vec3   g            = settings_.gravity;
+    const double alpha        = settings_.local_damping;
+    long         bad          = -1;
+    double       max_disp_sq  = 0.;
+#pragma omp parallel for schedule(static) reduction(+ : friction, viscous, local) \
+  reduction(max : bad, max_disp_sq)
+    for (long i = 0; i < n_spheres; ++i)
+    {
+      Vec3 f = force[i] + spheres_.mass[i] * g;
+      Vec3 nf;
+      for (std::uint32_t k = partner_offset[i]; k < partner_offset[i + 1]; ++k)
+      {
+        const std::uint32_t p = partner_pair[k];
+        if (!pair_active[p])
+          continue;
+        f -= pair_force[p].force;
+        nf += pair_force[p].n_cross_f;
+      }
+      Vec3 t = torque[i] + r[i] * nf;
+
+      for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
+      {
+        const Wall  &wall = walls_[wall_index_[k]];
+        const Vec3   c    = wall.closest_point(x[i]);
+        const Vec3   dx   = c - x[i];
+        const double d_sq = norm_square(dx);
+        if (d_sq >= r[i] * r[i] || d_sq == 0.)
+        {
+          wall_force_[k] = {};
+          wall_xi_[k]    = {};
+          continue;
+        }
+        const double d      = std::sqrt(d_sq);
+        const Vec3   normal = (1. / d) * dx;
+        const Vec3   v_c    = wall.velocity - v[i] - r[i] * cross(omega[i], normal);
+        const double m_eff  = inv_m[i] > 0. ? 1. / inv_m[i] : 0.;
+        ContactDissipation diss;
+        const Vec3 fc = contact_force(wall_laws[mat[i]], normal, r[i] - d, r[i], m_eff, v_c, dt,
+                                      wall_xi_[k], diss);
+        f += fc;
+        t += r[i] * cross(normal, fc);
+        wall_force_[k] = -fc;
+        wall_point_[k] = x[i] + (r[i] - 0.5 * (r[i] - d)) * normal;
+        friction += diss.friction;
+        viscous += diss.viscous;
+      }
+
+      if (alpha > 0.)
+      {
+        // PFC local damping: each component reduced by alpha |F_k| against the velocity.
+        for (int c = 0; c < 3; ++c)
+        {
+          const double df = alpha * std::abs(f[c]) * (v[i][c] > 0. ? 1. : (v[i][c] < 0. ? -1. : 0.));
+          const double dm = alpha * std::abs(t[c]) * (omega[i][c] > 0. ? 1. : (omega[i][c] < 0. ? -1. : 0.));
+          f[c] -= df;
+          t[c] -= dm;
+          local += (df * v[i][c] + dm * omega[i][c]) * dt;
+        }
+      }
+
+      if (!is_finite(f) || !is_finite(t))
+        bad = std::max(bad, i);
+      force[i]  = f;
+      torque[i] = t;
+      if (kick != Kick::none && !spheres_.fixed[i])
+      {
+        // Second half kick of this step; fused with the first half kick and the drift of the
+        // next step when another step follows (same arithmetic, one pass less).
+        const double h = kick == Kick::and_next_drift ? dt : 0.5 * dt;
+        v[i] += (h * inv_m[i]) * f;
+        omega[i] += (h * inv_i[i]) * t;
+        if (kick == Kick::and_next_drift)
+          x[i] += dt * v[i];
+      }
+      max_disp_sq = std::max(max_disp_sq, norm_square(x[i] - spheres_.position_at_rebuild[i]));
+    }
+    max_displacement_ = std::sqrt(max_disp_sq);
+
+    if (bad >= 0)
+    {
+      std::ostringstream msg;
+      msg << "Non-finite force at step " << step_ << " (t = " << time_ << " s) on sphere "
+          << spheres_.global_id[bad] << " at (" << x[bad].x << ", " << x[bad].y << ", "
+          << x[bad].z << ") m. Likely cause: the time step is too large for the contact "
+          << "stiffness (critical step " << fmt(critical_step_) << " s), or spheres were "
+          << "generated overlapping or at coincident positions.";
+      AssertThrow(false, ExcMessage(msg.str()));
+    }
+
+    // Wall totals in a fixed order (deterministic).
+    std::vector<Vec3> &centroid = wall_centroid_;
+    centroid.resize(walls_.size());
+    for (std::size_t w = 0; w < walls_.size(); ++w)
+    {
+      walls_[w].force  = {};
+      walls_[w].moment = {};
+      centroid[w]      = walls_[w].centroid();
+    }
+    for (std::size_t k = 0; k < wall_index_.size(); ++k)
+    {
+      Wall &w = walls_[wall_index_[k]];
+      w.force += wall_force_[k];
+      w.moment += cross(wall_point_[k] - centroid[wall_index_[k]], wall_force_[k]);
+    }
+
+    dissipated_friction_ += friction;
+    dissipated_viscous_ += viscous;
+    dissipated_local_ += local;
+  }
+
+  template <typename Law>
+  void Simulation::advance(const std::vector<Law> &sphere_laws, const std::vector<Law> &wall_laws,
+                           const std::uint64_t n_steps)
+  {
+    if (n_steps == 0)
+      return;
+    const double dt        = settings_.time_step;
+    const long   n_spheres = static_cast<long>(spheres_.size());
+
+    // First half kick and drift of the first step; later ones are fused into the force pass.
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n_spheres; ++i)
+      if (!spheres_.fixed[i])
+      {
+        spheres_.velocity[i] += (0.5 * dt * spheres_.inv_mass[i]) * spheres_.force[i];
+        spheres_.angular_velocity[i] += (0.5 * dt * spheres_.inv_inertia[i]) * spheres_.torque[i];
+        spheres_.position[i] += dt * spheres_.velocity[i];
+      }
+    double max_disp_sq = 0.;
+    for (long i = 0; i < n_spheres; ++i)
+      max_disp_sq = std::max(max_disp_sq, norm_square(spheres_.position[i] - spheres_.position_at_rebuild[i]));
+    max_displacement_ = std::sqrt(max_disp_sq);
+
+    for (std::uint64_t s = 0; s < n_steps; ++s)
+    {
+      // Walls: work done on the spheres over this step, then the move.
+      double max_wall_speed = 0.;
+      for (Wall &w : walls_)
+      {
+        work_by_walls_ -= dot(w.force, w.velocity) * dt;
+        w.translate(dt * w.velocity);
+        max_wall_speed = std::max(max_wall_speed, norm(w.velocity));
+      }
+      wall_travel_since_rebuild_ += max_wall_speed * dt;
+
+      if (max_displacement_ + wall_travel_since_rebuild_ > 0.5 * settings_.skin)
+        rebuild_neighbor_lists();
+
+      compute_forces(sphere_laws, wall_laws, s + 1 < n_steps ? Kick::and_next_drift : Kick::second_half);
+      ++step_;
+      time_ += dt;
+    }
+  }
+
+  void Simulation::run_steps(const std::uint64_t n_steps)
+  {
+    AssertThrow(is_set_up_, ExcMessage("Simulation::setup() must be called before run_steps()."));
+    if (contacts_.kind == ContactLawKind::linear)
+      advance(contacts_.linear_sphere, contacts_.linear_wall, n_steps);
+    else
+      advance(contacts_.hertz_sphere, contacts_.hertz_wall, n_steps);
+  }
+
+  template <typename Law>
+  double Simulation::elastic_energy(const std::vector<Law> &sphere_laws,
+                                    const std::vector<Law> &wall_laws) const
+  {
+    double             e = 0.;
+    const unsigned int n_mat = contacts_.n_materials;
+    for (const ContactRecord &c : contacts())
+    {
+      const std::uint32_t i = c.sphere;
+      if (c.is_wall)
+      {
+        const Law &law = wall_laws[spheres_.material[i]];
+        const double r_eff = spheres_.radius[i];
+        e += law.normal_energy(c.overlap, r_eff);
+        (void)law;
+      }
+      else
+      {
+        const std::uint32_t j     = c.other;
+        const Law          &law   = sphere_laws[spheres_.material[i] * n_mat + spheres_.material[j]];
+        const double r_eff = spheres_.radius[i] * spheres_.radius[j] / (spheres_.radius[i] + spheres_.radius[j]);
+        e += law.normal_energy(c.overlap, r_eff);
+      }
+    }
+    // Tangential springs: 0.5 k_t |xi|^2 with the current k_t.
+    for (std::size_t p = 0; p < pair_partner_.size(); ++p)
+      if (norm_square(pair_xi_[p]) > 0.)
+      {
+        const std::uint32_t i = pair_owner_[p], j = pair_partner_[p];
+        const double d       = norm(spheres_.position[j] - spheres_.position[i]);
+        const double overlap = spheres_.radius[i] + spheres_.radius[j] - d;
+        if (overlap <= 0.)
+          continue;
+        const double r_eff = spheres_.radius[i] * spheres_.radius[j] / (spheres_.radius[i] + spheres_.radius[j]);
+        const Law   &law   = sphere_laws[spheres_.material[i] * n_mat + spheres_.material[j]];
+        e += 0.5 * law.normal(overlap, r_eff).tangential_stiffness * norm_square(pair_xi_[p]);
+      }
+    for (std::size_t i = 0; i + 1 < wall_offset_.size(); ++i)
+      for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
+        if (norm_square(wall_xi_[k]) > 0.)
+        {
+          const double d = norm(walls_[wall_index_[k]].closest_point(spheres_.position[i]) -
+                                spheres_.position[i]);
+          const double overlap = spheres_.radius[i] - d;
+          if (overlap <= 0.)
+            continue;
+          const Law &law = wall_laws[spheres_.material[i]];
+          e += 0.5 * law.normal(overlap, spheres_.radius[i]).tangential_stiffness *
+               norm_square(wall_xi_[k]);
+        }
+    return e;
+  }
+
+  EnergyBalance Simulation::energies() const
+  {
+    EnergyBalance b;
+    for (std::size_t i = 0; i < spheres_.size(); ++i)
+    {
+      const double m = spheres_.mass[i];
+      b.kinetic_translational += 0.5 * m * norm_square(spheres_.velocity[i]);
+      if (!spheres_.fixed[i])
+        b.kinetic_rotational += 0.5 / spheres_.inv_inertia[i] * norm_square(spheres_.angular_velocity[i]);
+      b.gravitational -= m * dot(settings_.gravity, spheres_.position[i]);
+    }
+    b.elastic = contacts_.kind == ContactLawKind::linear ?
+                  elastic_energy(contacts_.linear_sphere, contacts_.linear_wall) :
+                  elastic_energy(contacts_.hertz_sphere, contacts_.hertz_wall);
+    b.dissipated_friction      = dissipated_friction_;
+    b.dissipated_viscous       = dissipated_viscous_;
+    b.dissipated_local_damping = dissipated_local_;
+    b.work_by_walls            = work_by_walls_;
+    return b;
+  }
+
+  std::vector<ContactRecord> Simulation::contacts() const
+  {
+    std::vector<ContactRecord> out;
+    const auto &x = spheres_.position;
+    const auto &r = spheres_.radius;
+    for (std::size_t p = 0; p < pair_partner_.size(); ++p)
+    {
+      const std::uint32_t i = pair_owner_[p], j = pair_partner_[p];
+      const Vec3          dx = x[j] - x[i];
+      const double        d  = norm(dx);
+      const double        overlap = r[i] + r[j] - d;
+      if (overlap <= 0. || d == 0.)
+        continue;
+      if (!pair_active_[p])
+        continue;
+      const Vec3 n = (1. / d) * dx;
+      out.push_back({i, j, false, n, x[i] + (r[i] - 0.5 * overlap) * n, pair_force_[p].force, overlap});
+    }
+    for (std::size_t i = 0; i + 1 < wall_offset_.size(); ++i)
+      for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
+      {
+        const Vec3   c  = walls_[wall_index_[k]].closest_point(x[i]);
+        const double d  = norm(c - x[i]);
+        const double overlap = r[i] - d;
+        if (overlap <= 0. || d == 0.)
+          continue;
+        out.push_back({static_cast<std::uint32_t>(i), wall_index_[k], true, (1. / d) * (c - x[i]),
+                       wall_point_[k], -wall_force_[k], overlap});
+      }
+    return out;
+  }
+
+  std::size_t Simulation::memory_consumption() const
+  {
+    const std::size_t pairs = pair_partner_.capacity() * (3 * sizeof(std::uint32_t) + sizeof(Vec3) + sizeof(PairForce));
+    const std::size_t rows  = (pair_offset_.capacity() + partner_offset_.capacity() + wall_offset_.capacity()) *
+                             sizeof(std::uint32_t);
+    const std::size_t walls = wall_index_.capacity() * (sizeof(std::uint32_t) + 3 * sizeof(Vec3));
+    return spheres_.memory_consumption() + pairs + rows + walls;
+  }
+} // namespace interlock::dem

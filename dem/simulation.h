@@ -1,0 +1,170 @@
+#ifndef interlock_dem_simulation_h
+#define interlock_dem_simulation_h
+
+#include <dem/contact_model.h>
+#include <dem/neighbor_search.h>
+#include <dem/sphere_set.h>
+#include <dem/wall.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace interlock::dem
+{
+  /** Settings of the time loop (SI units). */
+  struct SimulationSettings
+  {
+    double time_step        = 0.;   ///< s; must not exceed time_step_safety × critical step
+    double time_step_safety = 0.2;  ///< fraction of the critical step allowed
+    Vec3   gravity          = {0., 0., -9.81}; ///< m/s²
+    double skin             = 0.;   ///< Verlet skin (m); 0: a quarter of the smallest diameter
+    double local_damping    = 0.;   ///< PFC local damping α in [0, 1)
+    double max_initial_overlap = 0.05; ///< largest δ/r_min accepted at setup
+    bool   sort_for_locality   = true;
+  };
+
+  /**
+   * Energy terms of the system (J). The balance
+   *   E_kin + E_rot + E_grav + E_elastic + D_friction + D_viscous + D_local − W_walls = const
+   * holds up to the time-integration error; balance_error() is its drift since setup().
+   */
+  struct EnergyBalance
+  {
+    double kinetic_translational = 0.;
+    double kinetic_rotational    = 0.;
+    double gravitational         = 0.; ///< −Σ m g·x
+    double elastic               = 0.; ///< normal and tangential springs of active contacts
+    double dissipated_friction   = 0.;
+    double dissipated_viscous    = 0.;
+    double dissipated_local_damping = 0.;
+    double work_by_walls         = 0.;
+
+    double kinetic() const { return kinetic_translational + kinetic_rotational; }
+    double total() const
+    {
+      return kinetic() + gravitational + elastic + dissipated_friction + dissipated_viscous +
+             dissipated_local_damping - work_by_walls;
+    }
+  };
+
+  /** One active contact, for measurements (not for the time loop). */
+  struct ContactRecord
+  {
+    std::uint32_t sphere;       ///< local index of body A
+    std::uint32_t other;        ///< local index of B, or wall index when is_wall
+    bool          is_wall;
+    Vec3          normal;       ///< unit, from A to B
+    Vec3          point;        ///< contact point (m)
+    Vec3          force_on_a;   ///< N
+    double        overlap;      ///< m
+  };
+
+  /**
+   * A DEM system of spheres and walls and its explicit time loop (velocity Verlet). See
+   * DESIGN.md, "One step". Thread-parallel with OpenMP: pair forces are computed per pair and
+   * gathered per sphere in a fixed order, so trajectories are bitwise identical for any number
+   * of threads. Energy sums are reductions and agree to round-off.
+   */
+  class Simulation
+  {
+  public:
+    Simulation(const ContactModel &contacts, const SimulationSettings &settings);
+
+    SphereSet         &spheres() { return spheres_; }
+    const SphereSet   &spheres() const { return spheres_; }
+    std::vector<Wall> &walls() { return walls_; }
+    const std::vector<Wall> &walls() const { return walls_; }
+    const ContactModel &contact_model() const { return contacts_; }
+    const SimulationSettings &settings() const { return settings_; }
+
+    /**
+     * Check the system (radii, masses, time step, initial overlaps), build the neighbour lists
+     * and compute the initial forces. Throws dealii::ExcMessage naming the problem.
+     */
+    void setup();
+
+    /** Advance @p n_steps time steps. Throws on a non-finite state, naming step and sphere. */
+    void run_steps(std::uint64_t n_steps);
+
+    double        time() const { return time_; }
+    std::uint64_t step_number() const { return step_; }
+    std::uint64_t n_neighbor_rebuilds() const { return n_rebuilds_; }
+    std::size_t   n_candidate_pairs() const { return pair_partner_.size(); }
+
+    /** Critical time step estimate (s) and a sentence saying where it comes from. */
+    double      critical_time_step() const { return critical_step_; }
+    std::string critical_time_step_origin() const { return critical_origin_; }
+
+    /** Current energies. Elastic energy is evaluated now, the rest is accumulated. */
+    EnergyBalance energies() const;
+    /** Drift of the energy balance since setup() (J). */
+    double energy_balance_error() const { return energies().total() - initial_energy_; }
+
+    /** All active contacts now (overlap > 0), sphere–sphere and sphere–wall. */
+    std::vector<ContactRecord> contacts() const;
+
+    /** Bytes held by sphere arrays and contact lists. */
+    std::size_t memory_consumption() const;
+
+  private:
+    template <typename Law>
+    void advance(const std::vector<Law> &sphere_laws, const std::vector<Law> &wall_laws,
+                 std::uint64_t n_steps);
+    template <typename Law>
+    double elastic_energy(const std::vector<Law> &sphere_laws, const std::vector<Law> &wall_laws) const;
+    /** What the force pass does to velocities after the forces: nothing (setup), the second
+     * half kick (last step of a run), or that fused with the next step's half kick and drift. */
+    enum class Kick
+    {
+      none,
+      second_half,
+      and_next_drift
+    };
+    template <typename Law>
+    void compute_forces(const std::vector<Law> &sphere_laws, const std::vector<Law> &wall_laws,
+                        Kick kick);
+
+    void rebuild_neighbor_lists();
+    void estimate_critical_time_step();
+    void check_initial_state();
+
+    ContactModel       contacts_;
+    SimulationSettings settings_;
+    SphereSet          spheres_;
+    std::vector<Wall>  walls_;
+    NeighborSearch     search_;
+
+    // Sphere–sphere candidate pairs, rows by owner (the "first" sphere).
+    std::vector<std::uint32_t> pair_offset_, pair_partner_, pair_owner_;
+    /** Force on the owner and n × force, side by side for the partner's gather. */
+    struct PairForce
+    {
+      Vec3 force, n_cross_f;
+    };
+    std::vector<Vec3>          pair_xi_;
+    std::vector<PairForce>     pair_force_;   ///< valid where pair_active_
+    std::vector<std::uint8_t>  pair_active_;  ///< 1 while the pair is in contact
+    // The same pairs seen from the partner: pairs in which sphere j is the second.
+    std::vector<std::uint32_t> partner_offset_, partner_pair_;
+    // Sphere–wall candidates, rows by sphere.
+    std::vector<std::uint32_t> wall_offset_, wall_index_;
+    std::vector<Vec3>          wall_xi_, wall_force_, wall_point_;
+
+    double        time_ = 0.;
+    std::uint64_t step_ = 0;
+    std::uint64_t n_rebuilds_ = 0;
+    double        wall_travel_since_rebuild_ = 0.;
+    double        max_displacement_ = 0.; ///< largest sphere displacement since the rebuild
+    std::vector<Vec3> wall_centroid_;
+    double        critical_step_ = 0.;
+    std::string   critical_origin_;
+    double        initial_energy_ = 0.;
+    bool          is_set_up_ = false;
+
+    double dissipated_friction_ = 0., dissipated_viscous_ = 0., dissipated_local_ = 0.,
+           work_by_walls_ = 0.;
+  };
+} // namespace interlock::dem
+
+#endif

@@ -1,0 +1,57 @@
+#ifndef interlock_dem_sphere_set_h
+#define interlock_dem_sphere_set_h
+
+#include <dem/vec3.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace interlock::dem
+{
+  /**
+   * All spheres of a DEM system as a structure of arrays, indexed by local index. Local indices
+   * change when the spheres are re-sorted for memory locality; the global id does not, and is
+   * what output, contact history hand-over and (later) MPI exchange use.
+   *
+   * A free sphere is its own body (body == global id). Clumps and geogrids (later issues) group
+   * spheres into bodies.
+   */
+  struct SphereSet
+  {
+    std::vector<std::uint64_t> global_id;
+    std::vector<std::uint64_t> body;
+    std::vector<std::uint8_t>  material;  ///< index into the contact-law table
+    std::vector<std::uint8_t>  fixed;     ///< 1: velocity held at zero (clamps, supports)
+    std::vector<double>        radius;    ///< m
+    std::vector<double>        mass;      ///< kg
+    std::vector<double>        inv_mass;  ///< 1/kg, 0 for fixed spheres
+    std::vector<double>        inv_inertia; ///< 1/(kg m²), solid sphere I = (2/5) m r²; 0 if fixed
+    std::vector<Vec3>          position;  ///< m
+    std::vector<Vec3>          velocity;  ///< m/s
+    std::vector<Vec3>          angular_velocity; ///< rad/s
+    std::vector<Vec3>          force;     ///< N, total of the last step
+    std::vector<Vec3>          torque;    ///< N m, total of the last step
+    std::vector<Vec3>          position_at_rebuild; ///< for the Verlet-skin criterion
+
+    std::size_t size() const { return position.size(); }
+
+    /** Append a solid sphere of @p density (kg/m³). Returns its local index. */
+    std::size_t add(std::uint64_t global_id, const Vec3 &position, double radius, double density,
+                    const Vec3 &velocity = {}, const Vec3 &angular_velocity = {},
+                    std::uint8_t material = 0);
+
+    /** Hold sphere @p i fixed (zero velocity, infinite mass in contacts). */
+    void fix(std::size_t i);
+
+    /** Reorder: new local index k holds what was at @p order[k]. */
+    void permute(const std::vector<std::uint32_t> &order);
+
+    /** Reserve storage for @p n spheres. */
+    void reserve(std::size_t n);
+
+    /** Memory held by the arrays (bytes). */
+    std::size_t memory_consumption() const;
+  };
+} // namespace interlock::dem
+
+#endif

@@ -1,0 +1,79 @@
+#ifndef interlock_dem_wall_h
+#define interlock_dem_wall_h
+
+#include <dem/vec3.h>
+
+#include <algorithm>
+#include <array>
+#include <string>
+
+namespace interlock::dem
+{
+  /**
+   * A finite planar wall: a triangle (vertices a, b, c) or a parallelogram/rectangle (corner a,
+   * edges b − a and c − a). Spheres touch it only within its extent — the contact point is the
+   * closest point of the polygon, so edges and corners act as such. Both faces are active.
+   *
+   * The wall moves rigidly with a prescribed velocity (m/s); in coupled mode (a later issue) its
+   * vertices will move with the FE solution. It accumulates the total contact force (N) that
+   * the spheres exert on it and the moment (N·m) about its centroid, and the work done on the
+   * spheres by its motion (J).
+   */
+  class Wall
+  {
+  public:
+    enum class Shape
+    {
+      triangle,
+      parallelogram
+    };
+
+    Wall() = default;
+    static Wall triangle(const Vec3 &a, const Vec3 &b, const Vec3 &c, const std::string &name = "");
+    /** Corner @p a and its two neighbouring corners @p b and @p c; the fourth is b + c − a. */
+    static Wall parallelogram(const Vec3 &a, const Vec3 &b, const Vec3 &c,
+                              const std::string &name = "");
+
+    /** Closest point of the wall to @p p. Inline for the common case, a box face. */
+    Vec3 closest_point(const Vec3 &p) const
+    {
+      if (shape_ != Shape::parallelogram || !orthogonal_)
+        return closest_point_general(p);
+      const Vec3   ap = p - vertices_[0];
+      const double s  = std::clamp(dot(ap, e1_scaled_), 0., 1.);
+      const double t  = std::clamp(dot(ap, e2_scaled_), 0., 1.);
+      return vertices_[0] + s * (vertices_[1] - vertices_[0]) + t * (vertices_[3] - vertices_[0]);
+    }
+
+    /** Translate by @p displacement (m). */
+    void translate(const Vec3 &displacement);
+
+    Shape       shape() const { return shape_; }
+    const Vec3 &vertex(const unsigned int k) const { return vertices_[k]; }
+    unsigned int n_vertices() const { return shape_ == Shape::triangle ? 3 : 4; }
+    Vec3        centroid() const;
+    /** Unit normal (b − a) × (c − a), normalised. */
+    const Vec3 &unit_normal() const { return normal_; }
+    double      area() const;
+
+    std::string name;
+    Vec3        velocity;        ///< prescribed translational velocity (m/s)
+    Vec3        force;           ///< total force of the spheres on the wall, last step (N)
+    Vec3        moment;          ///< about the centroid, last step (N·m)
+    Vec3        displacement;    ///< accumulated translation since the start (m)
+    double      work_on_spheres = 0.; ///< ∫ −F·v dt: work the moving wall did on the spheres (J)
+
+  private:
+    Vec3 closest_point_general(const Vec3 &p) const;
+
+    Shape               shape_ = Shape::triangle;
+    std::array<Vec3, 4> vertices_{}; ///< a, b, c and (parallelogram) b + c − a
+    Vec3                normal_;
+    // Parallelogram edges e1 = b − a, e2 = c − a scaled by 1/|e|² for the clamped projection,
+    // and whether they are orthogonal (then the projection is the closest point).
+    Vec3                e1_scaled_, e2_scaled_;
+    bool                orthogonal_ = false;
+  };
+} // namespace interlock::dem
+
+#endif

@@ -1,0 +1,3 @@
+add_subdirectory(smoke)
+add_subdirectory(dem)
+add_subdirectory(app)
