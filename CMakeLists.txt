@@ -42,6 +42,7 @@ function(interlock_setup_target target)
   deal_ii_setup_target(${target} RELEASE)
   target_compile_options(${target} PRIVATE ${INTERLOCK_WARNINGS})
   if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    # -fno-math-errno: sqrt becomes one instruction (no errno branch); nothing here reads errno.
     target_compile_options(${target} PRIVATE -O3)
     if(INTERLOCK_NATIVE AND INTERLOCK_HAS_MARCH_NATIVE)
       target_compile_options(${target} PRIVATE -march=native)

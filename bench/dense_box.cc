@@ -8,6 +8,8 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <valgrind/callgrind.h>
+
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -38,7 +40,11 @@ int main(int argc, char **argv)
     sim->setup();
     sim->run_steps(settle);
     const auto start = std::chrono::steady_clock::now();
+    // Under `valgrind --tool=callgrind --instr-atstart=no` only the timed steps are counted
+    // (instruction counts are repeatable where wall time on this machine is not).
+    CALLGRIND_START_INSTRUMENTATION;
     sim->run_steps(timed);
+    CALLGRIND_STOP_INSTRUMENTATION;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double n = static_cast<double>(sim->spheres().size());
 

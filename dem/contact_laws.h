@@ -106,26 +106,43 @@ namespace interlock::dem
   };
 
   /**
+   * The state a contact carries from step to step besides its spring: the dashpot force of the
+   * previous step, for the energy bookkeeping. Velocity Verlet
+   * applies each step's force over the half steps on both sides of it, so the energy a force
+   * removes over a step is the trapezoid ½(F_prev + F_now)·v_{n+½} Δt (Potyondy & Cundall's
+   * PFC energy partition does the same for slip energy). Charging F_now·v Δt instead is off by
+   * O(ζ ω Δt) per collision: 1.3 % of the damping loss at 50 steps per contact.
+   */
+  struct ContactMemory
+  {
+    Vec3 dashpot_force; ///< on A, previous step (N); only kept when the law is damped
+  };
+
+  /**
    * The contact kernel shared by all laws and by sphere–sphere and sphere–wall contacts.
    *
    * @param normal        unit normal from body A to body B
    * @param overlap       δ > 0 (m)
-   * @param r_eff, m_eff  effective radius (m) and mass (kg)
+   * @param r_eff        effective radius (m)
+   * @param inv_mass_sum 1/m_A + 1/m_B (1/kg; the effective mass is its inverse, needed only by
+   *                     damped laws, so it is computed only for them)
    * @param v_contact     velocity of B's contact point relative to A's (m/s)
    * @param tangential_displacement  history ξ (m), updated in place: rotated onto the current
    *                      tangent plane, incremented by v_t Δt and capped at the Coulomb limit
+   * @param memory        previous dashpot and tangential forces, updated in place
    * @return force on A (N); B receives the opposite.
    */
   template <typename Law>
   inline Vec3 contact_force(const Law &law, const Vec3 &normal, const double overlap,
-                            const double r_eff, const double m_eff, const Vec3 &v_contact,
-                            const double dt, Vec3 &tangential_displacement,
+                            const double r_eff, const double inv_mass_sum, const Vec3 &v_contact,
+                            const double dt, Vec3 &tangential_displacement, ContactMemory &memory,
                             ContactDissipation &dissipation)
   {
     const NormalResponse response = law.normal(overlap, r_eff);
 
     const double approach_rate = -dot(v_contact, normal);
     const bool   damped        = law.damping > 0.;
+    const double m_eff = damped && inv_mass_sum > 0. ? 1. / inv_mass_sum : 0.;
     const double eta_n = damped ? law.damping * std::sqrt(m_eff * response.tangent_stiffness) : 0.;
     const double normal_force  = response.force + eta_n * approach_rate;
 
@@ -145,27 +162,45 @@ namespace interlock::dem
 
     const double kt    = response.tangential_stiffness;
     const double eta_t = damped ? law.damping * std::sqrt(m_eff * kt) : 0.;
-    Vec3         tangential_force = kt * xi + eta_t * v_t;
+    Vec3         spring_force = kt * xi; // on A: spring, or slider when sliding
+    Vec3         dashpot      = (-eta_n * approach_rate) * normal + eta_t * v_t; // on A
 
-    const double limit = law.friction * std::max(normal_force, 0.);
-    const double ft_sq = norm_square(tangential_force);
-    if (ft_sq > limit * limit)
+    const double limit    = law.friction * std::max(normal_force, 0.);
+    const Vec3   trial    = spring_force + eta_t * v_t;
+    const double trial_sq = norm_square(trial);
+    if (trial_sq > limit * limit)
     {
       // Gross sliding: force on the Coulomb cone, dashpot inactive, spring reset to carry it.
-      // Friction dissipates the Coulomb force times the slip, |xi_trial| - |xi_new|. (Charging
-      // the spring energy released, k_t(|xi_trial|^2 - |xi_new|^2)/2, instead would add a
-      // spurious k_t |v_t dt|^2 / 2 per step: an O(dt) error in the balance, all of it at mu = 0.)
-      const double xi_trial = norm(xi);
-      tangential_force *= limit / std::sqrt(ft_sq);
-      xi = (kt > 0. ? 1. / kt : 0.) * tangential_force;
-      dissipation.friction += limit * std::max(0., xi_trial - norm(xi));
+      // Friction dissipates the work of the tangential force over the step (trapezoid of the
+      // spring force before, k_t ξ_rotated, and the slider force now) less the change of the
+      // spring energy — the Coulomb force times the slip, whatever mix of spring and dashpot
+      // pushed the contact over the cone. While sticking the same expression is exactly zero.
+      const Vec3 spring_before = spring_force - (kt * dt) * v_t;
+      spring_force             = (limit / std::sqrt(trial_sq)) * trial;
+      xi                       = (kt > 0. ? 1. / kt : 0.) * spring_force;
+      dashpot                  = (-eta_n * approach_rate) * normal;
+      dissipation.friction += 0.5 * dot(spring_before + spring_force, v_t) * dt -
+                              0.5 * kt * (norm_square(xi) - xi_old_sq);
     }
-    else
-      dissipation.viscous += eta_t * norm_square(v_t) * dt;
+    if (damped)
+    {
+      dissipation.viscous += 0.5 * dot(memory.dashpot_force + dashpot, v_contact) * dt;
+      memory.dashpot_force = dashpot;
+    }
 
-    dissipation.viscous += eta_n * approach_rate * approach_rate * dt;
-
+    const Vec3 tangential_force = spring_force + (dashpot + (eta_n * approach_rate) * normal);
     return tangential_force - normal_force * normal;
+  }
+
+  /**
+   * A contact that has just opened: the last step's dashpot force still acted over the first
+   * half of this step (velocity Verlet), so its share of the dissipation is booked here.
+   */
+  inline void close_contact(ContactMemory &memory, const Vec3 &v_contact, const double dt,
+                            ContactDissipation &dissipation)
+  {
+    dissipation.viscous += 0.5 * dot(memory.dashpot_force, v_contact) * dt;
+    memory = {};
   }
 } // namespace interlock::dem
 

@@ -83,20 +83,9 @@ namespace interlock::dem
       const Vec3 lo = w.box.lo, hi = w.box.hi;
       const auto open = dealii::Utilities::split_string_list(w.open_faces, ',');
       auto is_open = [&](const std::string &f) { return std::find(open.begin(), open.end(), f) != open.end(); };
-      struct Face
-      {
-        const char *name;
-        Vec3        a, b, c;
-      };
-      const Face faces[6] = {{"-x", {lo.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}, {lo.x, lo.y, hi.z}},
-                             {"+x", {hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, lo.y, hi.z}},
-                             {"-y", {lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {lo.x, lo.y, hi.z}},
-                             {"+y", {lo.x, hi.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, hi.z}},
-                             {"-z", {lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}},
-                             {"+z", {lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {lo.x, hi.y, hi.z}}};
-      for (const Face &f : faces)
-        if (!is_open(f.name))
-          walls.push_back(Wall::parallelogram(f.a, f.b, f.c, f.name));
+      for (Wall &face : box_walls(lo, hi))
+        if (!is_open(face.name))
+          walls.push_back(face);
 
       for (const std::string &item : dealii::Utilities::split_string_list(w.face_velocities, ';'))
       {

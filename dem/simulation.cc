@@ -172,40 +172,40 @@ namespace interlock::dem
       search_.bin(spheres_.position, spheres_.radius, settings_.skin);
     }
 
-    // Old active histories, in rows by (new) first index: (partner, xi).
-    std::vector<std::uint32_t> old_offset(n + 1, 0), old_partner;
-    std::vector<Vec3>          old_xi;
+    // Old active contacts, in rows by (new) owner index: partner, history and last force (so
+    // that contacts() stays exact between a rebuild and the next force pass).
+    struct Carried
     {
-      std::vector<std::uint32_t> a, b;
-      std::vector<Vec3>          xi;
+      std::uint32_t partner;
+      Vec3          xi;
+      PairForce     force;
+      ContactMemory memory;
+    };
+    std::vector<std::uint32_t> old_offset(n + 1, 0);
+    std::vector<Carried>       old;
+    {
+      std::vector<std::uint32_t> owner;
+      std::vector<Carried>       items;
       for (std::size_t p = 0; p < pair_partner_.size(); ++p)
-        if (norm_square(pair_xi_[p]) > 0.)
+        if (pair_active_[p])
         {
-          a.push_back(new_of_old[pair_owner_[p]]);
-          b.push_back(new_of_old[pair_partner_[p]]);
-          xi.push_back(pair_xi_[p]);
+          owner.push_back(new_of_old[pair_owner_[p]]);
+          items.push_back({new_of_old[pair_partner_[p]], pair_xi_[p], pair_force_[p], pair_memory_[p]});
         }
-      for (const std::uint32_t i : a)
+      for (const std::uint32_t i : owner)
         ++old_offset[i + 1];
       for (std::size_t i = 0; i < n; ++i)
         old_offset[i + 1] += old_offset[i];
-      old_partner.resize(a.size());
-      old_xi.resize(a.size());
+      old.resize(items.size());
       std::vector<std::uint32_t> fill(old_offset.begin(), old_offset.end() - 1);
-      for (std::size_t k = 0; k < a.size(); ++k)
-      {
-        old_partner[fill[a[k]]] = b[k];
-        old_xi[fill[a[k]]++]    = xi[k];
-      }
+      for (std::size_t k = 0; k < items.size(); ++k)
+        old[fill[owner[k]]++] = items[k];
     }
-    auto find_old = [&](const std::uint32_t i, const std::uint32_t j, Vec3 &xi) {
+    auto find_old = [&](const std::uint32_t i, const std::uint32_t j) -> const Carried * {
       for (std::uint32_t k = old_offset[i]; k < old_offset[i + 1]; ++k)
-        if (old_partner[k] == j)
-        {
-          xi = old_xi[k];
-          return true;
-        }
-      return false;
+        if (old[k].partner == j)
+          return &old[k];
+      return nullptr;
     };
 
     NeighborSearch::PairRows rows;
@@ -216,18 +216,29 @@ namespace interlock::dem
     pair_owner_.resize(n_pairs);
     pair_xi_.assign(n_pairs, Vec3{});
     pair_force_.assign(n_pairs, PairForce{});
+    pair_memory_.assign(n_pairs, ContactMemory{});
     pair_active_.assign(n_pairs, 0);
     for (std::size_t i = 0; i < n; ++i)
       for (std::uint32_t p = pair_offset_[i]; p < pair_offset_[i + 1]; ++p)
       {
         pair_owner_[p]        = static_cast<std::uint32_t>(i);
         const std::uint32_t j = pair_partner_[p];
-        // The old pair may be stored from either side; a reversed pair's xi changes sign.
-        Vec3 xi;
-        if (find_old(static_cast<std::uint32_t>(i), j, xi))
-          pair_xi_[p] = xi;
-        else if (find_old(j, static_cast<std::uint32_t>(i), xi))
-          pair_xi_[p] = -xi;
+        // The old pair may be stored from either side; reversed, xi and the force on the
+        // owner change sign (n × F does not: both factors flip).
+        if (const Carried *c = find_old(static_cast<std::uint32_t>(i), j))
+        {
+          pair_xi_[p]     = c->xi;
+          pair_force_[p]  = c->force;
+          pair_memory_[p] = c->memory;
+          pair_active_[p] = 1;
+        }
+        else if (const Carried *c2 = find_old(j, static_cast<std::uint32_t>(i)))
+        {
+          pair_xi_[p]     = -c2->xi;
+          pair_force_[p]  = {-c2->force.force, c2->force.n_cross_f};
+          pair_memory_[p] = {-c2->memory.dashpot_force};
+          pair_active_[p] = 1;
+        }
       }
 
     // Transposed rows: for each sphere, the pairs in which it is the partner.
@@ -243,35 +254,41 @@ namespace interlock::dem
         partner_pair_[fill[pair_partner_[p]]++] = static_cast<std::uint32_t>(p);
     }
 
-    // Sphere–wall candidates (walls are few: a direct test of each).
-    std::vector<std::uint32_t> old_wall_offset(n + 1, 0), old_wall_index;
-    std::vector<Vec3>          old_wall_xi;
+    // Sphere–wall candidates (walls are few: a direct test of each), with the history, force
+    // and contact point of active wall contacts carried over.
+    struct CarriedWall
     {
-      std::vector<std::pair<std::uint32_t, std::uint32_t>> key;
-      std::vector<Vec3>                                    xi;
+      std::uint32_t wall;
+      Vec3          xi, force, point;
+      ContactMemory memory;
+    };
+    std::vector<std::uint32_t> old_wall_offset(n + 1, 0);
+    std::vector<CarriedWall>   old_wall;
+    {
+      std::vector<std::uint32_t> sphere;
+      std::vector<CarriedWall>   items;
       for (std::size_t i_old = 0; i_old + 1 < wall_offset_.size(); ++i_old)
         for (std::uint32_t k = wall_offset_[i_old]; k < wall_offset_[i_old + 1]; ++k)
-          if (norm_square(wall_xi_[k]) > 0.)
+          if (norm_square(wall_force_[k]) > 0. || norm_square(wall_xi_[k]) > 0.)
           {
-            key.emplace_back(new_of_old[i_old], wall_index_[k]);
-            xi.push_back(wall_xi_[k]);
+            sphere.push_back(new_of_old[i_old]);
+            items.push_back({wall_index_[k], wall_xi_[k], wall_force_[k], wall_point_[k], wall_memory_[k]});
           }
-      for (const auto &kv : key)
-        ++old_wall_offset[kv.first + 1];
+      for (const std::uint32_t i : sphere)
+        ++old_wall_offset[i + 1];
       for (std::size_t i = 0; i < n; ++i)
         old_wall_offset[i + 1] += old_wall_offset[i];
-      old_wall_index.resize(key.size());
-      old_wall_xi.resize(key.size());
+      old_wall.resize(items.size());
       std::vector<std::uint32_t> fill(old_wall_offset.begin(), old_wall_offset.end() - 1);
-      for (std::size_t k = 0; k < key.size(); ++k)
-      {
-        old_wall_index[fill[key[k].first]] = key[k].second;
-        old_wall_xi[fill[key[k].first]++]  = xi[k];
-      }
+      for (std::size_t k = 0; k < items.size(); ++k)
+        old_wall[fill[sphere[k]]++] = items[k];
     }
     wall_offset_.assign(n + 1, 0);
     wall_index_.clear();
     wall_xi_.clear();
+    wall_force_.clear();
+    wall_point_.clear();
+    wall_memory_.clear();
     for (std::size_t i = 0; i < n; ++i)
     {
       const Vec3   x   = spheres_.position[i];
@@ -279,21 +296,22 @@ namespace interlock::dem
       for (std::uint32_t w = 0; w < walls_.size(); ++w)
         if (norm_square(walls_[w].closest_point(x) - x) < cut * cut)
         {
-          Vec3 xi;
+          CarriedWall carried{w, {}, {}, {}, {}};
           for (std::uint32_t k = old_wall_offset[i]; k < old_wall_offset[i + 1]; ++k)
-            if (old_wall_index[k] == w)
-              xi = old_wall_xi[k];
+            if (old_wall[k].wall == w)
+              carried = old_wall[k];
           wall_index_.push_back(w);
-          wall_xi_.push_back(xi);
+          wall_xi_.push_back(carried.xi);
+          wall_force_.push_back(carried.force);
+          wall_point_.push_back(carried.point);
+          wall_memory_.push_back(carried.memory);
         }
       wall_offset_[i + 1] = static_cast<std::uint32_t>(wall_index_.size());
     }
-    wall_force_.assign(wall_index_.size(), Vec3{});
-    wall_point_.assign(wall_index_.size(), Vec3{});
 
     spheres_.position_at_rebuild = spheres_.position;
     wall_travel_since_rebuild_   = 0.;
-    max_displacement_            = 0.;
+    displacement_bound_          = 0.;
     ++n_rebuilds_;
   }
 
@@ -318,6 +336,7 @@ namespace interlock::dem
     // alias the vectors' data pointers and reloads them in every iteration.
     PairForce *__restrict pair_force           = pair_force_.data();
     Vec3 *__restrict pair_xi                   = pair_xi_.data();
+    ContactMemory *__restrict pair_memory      = pair_memory_.data();
     std::uint8_t *__restrict pair_active       = pair_active_.data();
     const std::uint32_t *__restrict pair_offset  = pair_offset_.data();
     const std::uint32_t *__restrict pair_partner = pair_partner_.data();
@@ -342,8 +361,13 @@ namespace interlock::dem
         const double        cut  = ri + r[j];
         if (d_sq >= cut * cut)
         {
-          if (pair_active[p]) // the contact just ended: forget its history
+          if (pair_active[p]) // the contact just opened: book the last dashpot share, forget
           {
+            const Vec3 normal = (1. / std::sqrt(d_sq)) * dx;
+            const Vec3 v_c    = v[j] - v[i] - cross(ri * omega[i] + r[j] * omega[j], normal);
+            ContactDissipation diss;
+            close_contact(pair_memory[p], v_c, dt, diss);
+            viscous += diss.viscous;
             pair_active[p] = 0;
             pair_xi[p]     = {};
           }
@@ -352,11 +376,10 @@ namespace interlock::dem
         const double d         = std::sqrt(d_sq);
         const Vec3   normal    = (1. / d) * dx;
         const Vec3   v_c       = v[j] - v[i] - cross(ri * omega[i] + r[j] * omega[j], normal);
-        const double inv_m_sum = inv_m[i] + inv_m[j];
-        const double m_eff     = inv_m_sum > 0. ? 1. / inv_m_sum : 0.;
         ContactDissipation diss;
         const Vec3 f  = contact_force(sphere_laws[mat[i] * n_mat + mat[j]], normal, cut - d,
-                                     ri * r[j] / cut, m_eff, v_c, dt, pair_xi[p], diss);
+                                     ri * r[j] / cut, inv_m[i] + inv_m[j], v_c, dt, pair_xi[p],
+                                     pair_memory[p], diss);
         const Vec3 nf = cross(normal, f);
         pair_force[p]  = {f, nf};
         pair_active[p] = 1;
@@ -374,15 +397,16 @@ namespace interlock::dem
     const Vec3   g            = settings_.gravity;
     const double alpha        = settings_.local_damping;
     long         bad          = -1;
-    double       max_disp_sq  = 0.;
+    double       max_speed_sq = 0.;
 #pragma omp parallel for schedule(static) reduction(+ : friction, viscous, local) \
-  reduction(max : bad, max_disp_sq)
+  reduction(max : bad, max_speed_sq)
     for (long i = 0; i < n_spheres; ++i)
     {
       Vec3 f = force[i] + spheres_.mass[i] * g;
       Vec3 nf;
       for (std::uint32_t k = partner_offset[i]; k < partner_offset[i + 1]; ++k)
       {
+        // The 1-byte flag stays in cache; reading the 48-byte force of an open pair would not.
         const std::uint32_t p = partner_pair[k];
         if (!pair_active[p])
           continue;
@@ -399,6 +423,13 @@ namespace interlock::dem
         const double d_sq = norm_square(dx);
         if (d_sq >= r[i] * r[i] || d_sq == 0.)
         {
+          if (norm_square(wall_force_[k]) > 0.) // the contact just opened
+          {
+            const Vec3 normal = d_sq > 0. ? (1. / std::sqrt(d_sq)) * dx : wall.unit_normal();
+            ContactDissipation diss;
+            close_contact(wall_memory_[k], wall.velocity - v[i] - r[i] * cross(omega[i], normal), dt, diss);
+            viscous += diss.viscous;
+          }
           wall_force_[k] = {};
           wall_xi_[k]    = {};
           continue;
@@ -406,10 +437,9 @@ namespace interlock::dem
         const double d      = std::sqrt(d_sq);
         const Vec3   normal = (1. / d) * dx;
         const Vec3   v_c    = wall.velocity - v[i] - r[i] * cross(omega[i], normal);
-        const double m_eff  = inv_m[i] > 0. ? 1. / inv_m[i] : 0.;
         ContactDissipation diss;
-        const Vec3 fc = contact_force(wall_laws[mat[i]], normal, r[i] - d, r[i], m_eff, v_c, dt,
-                                      wall_xi_[k], diss);
+        const Vec3 fc = contact_force(wall_laws[mat[i]], normal, r[i] - d, r[i], inv_m[i], v_c, dt,
+                                      wall_xi_[k], wall_memory_[k], diss);
         f += fc;
         t += r[i] * cross(normal, fc);
         wall_force_[k] = -fc;
@@ -431,10 +461,13 @@ namespace interlock::dem
         }
       }
 
-      if (!is_finite(f) || !is_finite(t))
-        bad = std::max(bad, i);
-      force[i]  = f;
-      torque[i] = t;
+      if (kick != Kick::and_next_drift)
+      {
+        // Fused steps need not store the total: the next pass 1 overwrites it, and only the
+        // state between calls of run_steps() is observed. (Saves 48 bytes a sphere a step.)
+        force[i]  = f;
+        torque[i] = t;
+      }
       if (kick != Kick::none && !spheres_.fixed[i])
       {
         // Second half kick of this step; fused with the first half kick and the drift of the
@@ -445,14 +478,21 @@ namespace interlock::dem
         if (kick == Kick::and_next_drift)
           x[i] += dt * v[i];
       }
-      max_disp_sq = std::max(max_disp_sq, norm_square(x[i] - spheres_.position_at_rebuild[i]));
+      // The speed bounds the displacement for the Verlet-skin test, and doubles as the check
+      // for a non-finite state: a NaN or infinity in a force or torque reaches v or ω at once.
+      const double speed_sq = norm_square(v[i]);
+      if (!(speed_sq + norm_square(omega[i]) < std::numeric_limits<double>::max()))
+        bad = std::max(bad, i);
+      else
+        max_speed_sq = std::max(max_speed_sq, speed_sq);
     }
-    max_displacement_ = std::sqrt(max_disp_sq);
+    if (kick == Kick::and_next_drift)
+      displacement_bound_ += std::sqrt(max_speed_sq) * dt;
 
     if (bad >= 0)
     {
       std::ostringstream msg;
-      msg << "Non-finite force at step " << step_ << " (t = " << time_ << " s) on sphere "
+      msg << "Non-finite force or motion at step " << step_ << " (t = " << time_ << " s) on sphere "
           << spheres_.global_id[bad] << " at (" << x[bad].x << ", " << x[bad].y << ", "
           << x[bad].z << ") m. Likely cause: the time step is too large for the contact "
           << "stiffness (critical step " << fmt(critical_step_) << " s), or spheres were "
@@ -499,10 +539,10 @@ namespace interlock::dem
         spheres_.angular_velocity[i] += (0.5 * dt * spheres_.inv_inertia[i]) * spheres_.torque[i];
         spheres_.position[i] += dt * spheres_.velocity[i];
       }
-    double max_disp_sq = 0.;
+    double max_speed_sq = 0.;
     for (long i = 0; i < n_spheres; ++i)
-      max_disp_sq = std::max(max_disp_sq, norm_square(spheres_.position[i] - spheres_.position_at_rebuild[i]));
-    max_displacement_ = std::sqrt(max_disp_sq);
+      max_speed_sq = std::max(max_speed_sq, norm_square(spheres_.velocity[i]));
+    displacement_bound_ += std::sqrt(max_speed_sq) * dt;
 
     for (std::uint64_t s = 0; s < n_steps; ++s)
     {
@@ -516,13 +556,30 @@ namespace interlock::dem
       }
       wall_travel_since_rebuild_ += max_wall_speed * dt;
 
-      if (max_displacement_ + wall_travel_since_rebuild_ > 0.5 * settings_.skin)
-        rebuild_neighbor_lists();
+      // Rebuild when a sphere may have used up half the skin: the running bound Σ max|v| Δt
+      // costs nothing; only when it says so are the real displacements measured.
+      const double half_skin = 0.5 * settings_.skin - wall_travel_since_rebuild_;
+      if (displacement_bound_ > half_skin)
+      {
+        displacement_bound_ = max_displacement();
+        if (displacement_bound_ > half_skin)
+          rebuild_neighbor_lists();
+      }
 
       compute_forces(sphere_laws, wall_laws, s + 1 < n_steps ? Kick::and_next_drift : Kick::second_half);
       ++step_;
       time_ += dt;
     }
+  }
+
+  double Simulation::max_displacement() const
+  {
+    const long n       = static_cast<long>(spheres_.size());
+    double     max_sq  = 0.;
+#pragma omp parallel for schedule(static) reduction(max : max_sq)
+    for (long i = 0; i < n; ++i)
+      max_sq = std::max(max_sq, norm_square(spheres_.position[i] - spheres_.position_at_rebuild[i]));
+    return std::sqrt(max_sq);
   }
 
   void Simulation::run_steps(const std::uint64_t n_steps)
@@ -624,7 +681,8 @@ namespace interlock::dem
       if (!pair_active_[p])
         continue;
       const Vec3 n = (1. / d) * dx;
-      out.push_back({i, j, false, n, x[i] + (r[i] - 0.5 * overlap) * n, pair_force_[p].force, overlap});
+      out.push_back({i, j, false, n, x[i] + (r[i] - 0.5 * overlap) * n, pair_force_[p].force, overlap,
+                     pair_xi_[p]});
     }
     for (std::size_t i = 0; i + 1 < wall_offset_.size(); ++i)
       for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
@@ -635,7 +693,7 @@ namespace interlock::dem
         if (overlap <= 0. || d == 0.)
           continue;
         out.push_back({static_cast<std::uint32_t>(i), wall_index_[k], true, (1. / d) * (c - x[i]),
-                       wall_point_[k], -wall_force_[k], overlap});
+                       wall_point_[k], -wall_force_[k], overlap, wall_xi_[k]});
       }
     return out;
   }

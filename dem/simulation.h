@@ -58,6 +58,7 @@ namespace interlock::dem
     Vec3          point;        ///< contact point (m)
     Vec3          force_on_a;   ///< N
     double        overlap;      ///< m
+    Vec3          tangential_displacement; ///< spring history ξ (m), B relative to A
   };
 
   /**
@@ -104,6 +105,15 @@ namespace interlock::dem
     /** All active contacts now (overlap > 0), sphere–sphere and sphere–wall. */
     std::vector<ContactRecord> contacts() const;
 
+    /**
+     * Rebuild the neighbour lists now (re-sorting the spheres), carrying the contact history
+     * over. The time loop does this by itself when the Verlet skin is used up.
+     */
+    void rebuild_now() { rebuild_neighbor_lists(); }
+
+    /** Re-sort spheres by cell at each rebuild (default) or keep their order. */
+    void set_sort_for_locality(const bool sort) { settings_.sort_for_locality = sort; }
+
     /** Bytes held by sphere arrays and contact lists. */
     std::size_t memory_consumption() const;
 
@@ -126,6 +136,8 @@ namespace interlock::dem
                         Kick kick);
 
     void rebuild_neighbor_lists();
+    /** Largest sphere displacement since the last rebuild (m). */
+    double max_displacement() const;
     void estimate_critical_time_step();
     void check_initial_state();
 
@@ -145,17 +157,19 @@ namespace interlock::dem
     std::vector<Vec3>          pair_xi_;
     std::vector<PairForce>     pair_force_;   ///< valid where pair_active_
     std::vector<std::uint8_t>  pair_active_;  ///< 1 while the pair is in contact
+    std::vector<ContactMemory> pair_memory_;
     // The same pairs seen from the partner: pairs in which sphere j is the second.
     std::vector<std::uint32_t> partner_offset_, partner_pair_;
     // Sphere–wall candidates, rows by sphere.
     std::vector<std::uint32_t> wall_offset_, wall_index_;
     std::vector<Vec3>          wall_xi_, wall_force_, wall_point_;
+    std::vector<ContactMemory> wall_memory_;
 
     double        time_ = 0.;
     std::uint64_t step_ = 0;
     std::uint64_t n_rebuilds_ = 0;
     double        wall_travel_since_rebuild_ = 0.;
-    double        max_displacement_ = 0.; ///< largest sphere displacement since the rebuild
+    double        displacement_bound_ = 0.; ///< ≥ largest sphere displacement since the rebuild (m)
     std::vector<Vec3> wall_centroid_;
     double        critical_step_ = 0.;
     std::string   critical_origin_;

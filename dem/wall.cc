@@ -103,4 +103,14 @@ namespace interlock::dem
     const double tri = 0.5 * norm(cross(vertices_[1] - vertices_[0], vertices_[2] - vertices_[0]));
     return shape_ == Shape::triangle ? tri : 2. * tri;
   }
+
+  std::vector<Wall> box_walls(const Vec3 &lo, const Vec3 &hi)
+  {
+    return {Wall::parallelogram({lo.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}, {lo.x, lo.y, hi.z}, "-x"),
+            Wall::parallelogram({hi.x, lo.y, lo.z}, {hi.x, hi.y, lo.z}, {hi.x, lo.y, hi.z}, "+x"),
+            Wall::parallelogram({lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {lo.x, lo.y, hi.z}, "-y"),
+            Wall::parallelogram({lo.x, hi.y, lo.z}, {hi.x, hi.y, lo.z}, {lo.x, hi.y, hi.z}, "+y"),
+            Wall::parallelogram({lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}, "-z"),
+            Wall::parallelogram({lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {lo.x, hi.y, hi.z}, "+z")};
+  }
 } // namespace interlock::dem

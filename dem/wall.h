@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <string>
+#include <vector>
 
 namespace interlock::dem
 {
@@ -74,6 +75,11 @@ namespace interlock::dem
     Vec3                e1_scaled_, e2_scaled_;
     bool                orthogonal_ = false;
   };
+  /**
+   * The six faces of the axis-aligned box [lo, hi] as rectangles named -x, +x, -y, +y, -z, +z
+   * (in that order).
+   */
+  std::vector<Wall> box_walls(const Vec3 &lo, const Vec3 &hi);
 } // namespace interlock::dem
 
 #endif
