@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Each user-triggerable error path of `interlock`: a clear message naming the entry or file,
+# a non-zero exit, and no output that looks like a finished result.
+#   bad_input.sh INTERLOCK_EXECUTABLE
+set -u
+exe=$1
+here=$(cd "$(dirname "$0")" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+# case NAME EXPECTED_MESSAGE SED_EXPRESSION [EXTRA_FILE_NAME EXTRA_FILE_TEXT]
+case_() {
+  local name=$1 expect=$2 edit=$3
+  local dir=$work/$name
+  mkdir -p "$dir"
+  sed -e "s|OUT|$dir/out|" -e "$edit" "$here/base.prm" > "$dir/input.prm"
+  if [[ $# -ge 5 ]]; then printf '%b' "$5" > "$dir/$4"; fi
+  "$exe" "$dir/input.prm" > "$dir/stdout" 2> "$dir/stderr"
+  local rc=$?
+  local msg
+  msg=$(tr '\n' ' ' < "$dir/stderr" | tr -s ' ')
+  local ok=1 why=""
+  if [[ $rc -eq 0 ]]; then ok=0; why="exit code 0"; fi
+  if [[ "$msg" != *"$expect"* ]]; then ok=0; why="$why; message lacks '$expect'"; fi
+  if [[ -e $dir/out/summary.txt || -e $dir/out/series.csv ]]; then ok=0; why="$why; finished-looking output written"; fi
+  if ((ok)); then
+    passed=$((passed + 1)); echo "PASS $name (exit $rc): ${msg:0:150}"
+  else
+    failed=$((failed + 1)); echo "FAIL $name:$why"; echo "  stderr: $msg"
+  fi
+}
+
+case_ negative_radius   "Particles/Radius"           's|set Radius          = 0.002|set Radius = -0.002|'
+case_ zero_density      "Particles/Density"          's|set Source          = lattice|set Source = lattice\n  set Density = 0|'
+case_ negative_stiffness "Contact/Normal stiffness"  's|set Normal stiffness     = 4.82e5|set Normal stiffness = -1|'
+case_ negative_friction "Contact/Friction coefficient" 's|set Friction coefficient = 0.5|set Friction coefficient = -0.1|'
+case_ time_step_above_critical "exceeds Simulation/Time step safety" 's|set Time step        = 2e-6|set Time step = 1e-4|'
+case_ sphere_outside_walls "outside Walls/Box" 's|set Source          = lattice|set Source = csv\n  set CSV file = spheres.csv|' \
+  spheres.csv 'x,y,z,radius\n0.01,0.01,0.01,0.002\n0.01,0.01,0.5,0.002\n'
+case_ heavy_overlap "overlap heavily" 's|set Source          = lattice|set Source = csv\n  set CSV file = spheres.csv|' \
+  spheres.csv 'x,y,z,radius\n0.010,0.01,0.01,0.002\n0.012,0.01,0.01,0.002\n'
+case_ missing_csv "Cannot open the sphere file" 's|set Source          = lattice|set Source = csv\n  set CSV file = nowhere.csv|'
+case_ bad_csv_value "line 3" 's|set Source          = lattice|set Source = csv\n  set CSV file = spheres.csv|' \
+  spheres.csv 'x,y,z,radius\n0.01,0.01,0.01,0.002\n0.01,zz,0.01,0.002\n'
+case_ unknown_entry "Time stepp" 's|set Time step        = 2e-6|set Time stepp = 2e-6|'
+case_ malformed_value "Time step" 's|set Time step        = 2e-6|set Time step = fast|'
+case_ bad_extra_wall "Walls/Extra walls" 's|set Box = 0, 0, 0, 0.02, 0.02, 0.03|set Box = 0, 0, 0, 0.02, 0.02, 0.03\n  set Extra walls = triangle 0 0 0 1 1|'
+# A state that is not finite (a sphere thrown at 1e300 m/s: its kinetic energy overflows) stops
+# with the step and the sphere before anything is written. (The mid-run path — FAILED.txt and
+# series.csv.incomplete — is covered by the engine test EngineErrors.NonFiniteStateStopsWithStepAndSphere
+# for the message; no input is known that overflows only later.)
+case_ non_finite_state "Non-finite force or motion at step 0" 's|set Source          = lattice|set Source = csv\n  set CSV file = spheres.csv|' \
+  spheres.csv 'x,y,z,radius,vx,vy,vz\n0.01,0.01,0.01,0.002,1e300,0,0\n0.01,0.01,0.02,0.002,0,0,0\n'
+# A missing input file.
+if "$exe" "$work/none.prm" > /dev/null 2> "$work/none.err"; then
+  failed=$((failed + 1)); echo "FAIL missing_input: exit 0"
+elif grep -q "does not exist" "$work/none.err"; then
+  passed=$((passed + 1)); echo "PASS missing_input"
+else
+  failed=$((failed + 1)); echo "FAIL missing_input: $(cat "$work/none.err")"
+fi
+
+echo "$passed passed, $failed failed"
+[[ $failed -eq 0 ]]

@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The examples as CI runs them: every shipped .prm passes --check; a short pour runs and writes
+# what the README promises (series.csv with unit-named columns, PVD series of well-formed VTU,
+# used_parameters.prm, summary.txt) and reports a closed energy balance.
+#   example_runs.sh INTERLOCK_EXECUTABLE REPOSITORY_ROOT
+set -u
+exe=$1
+root=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+check() { # NAME CONDITION-COMMAND...
+  local name=$1; shift
+  if "$@"; then passed=$((passed + 1)); echo "PASS $name"; else failed=$((failed + 1)); echo "FAIL $name"; fi
+}
+
+for prm in "$root"/examples/*/*.prm "$root"/bench/*.prm; do
+  check "--check $(basename "$prm")" "$exe" --check "$prm"
+done
+check "--print-parameters lists Time step" bash -c "'$exe' --print-parameters | grep -q 'set Time step'"
+
+here=$(cd "$(dirname "$0")" && pwd)
+sed -e "s|OUT|$work/pour|" "$here/pour_short.prm" > "$work/pour.prm"
+"$exe" "$work/pour.prm" > "$work/log" 2>&1
+rc=$?
+check "short pour exits 0" test $rc -eq 0
+for f in series.csv particles.pvd walls.pvd used_parameters.prm summary.txt particles_00003.vtu; do
+  check "short pour wrote $f" test -s "$work/pour/$f"
+done
+check "series.csv header names units" grep -q '^time_s,step,kinetic_J' "$work/pour/series.csv"
+check "VTU files are well-formed XML" python3 -c "
+import glob, sys, xml.etree.ElementTree as ET
+files = glob.glob('$work/pour/*.vtu') + glob.glob('$work/pour/*.pvd')
+[ET.parse(f) for f in files]
+sys.exit(0 if len(files) >= 8 else 1)"
+# The balance line reads 'energy balance error    X % of energy moved'; demand below 1 %.
+check "short pour closes its energy balance within 1 %" awk '/energy balance error/ { exit !($4 < 1.0) }' "$work/log"
+check "progress or summary printed" grep -q "ns per particle-step" "$work/log"
+
+echo "$passed passed, $failed failed"
+[[ $failed -eq 0 ]]
