@@ -13,8 +13,8 @@ namespace interlock::coupling
    * which is asked at run time (MPI_Get_library_version may be called before MPI_Init).
    *
    * Meant for run logs and `interlock --version`. The coupling itself (DEM walls on FE
-   * faces, the staggered time loop) is not implemented yet; this library holds only this
-   * function for now.
+   * faces, the staggered time loop) arrives with its own issue; until then this library
+   * holds only this function.
    */
   std::string
   describe_build();

@@ -602,10 +602,7 @@ namespace interlock::dem
       const std::uint32_t i = c.sphere;
       if (c.is_wall)
       {
-        const Law &law = wall_laws[spheres_.material[i]];
-        const double r_eff = spheres_.radius[i];
-        e += law.normal_energy(c.overlap, r_eff);
-        (void)law;
+        e += wall_laws[spheres_.material[i]].normal_energy(c.overlap, spheres_.radius[i]);
       }
       else
       {
