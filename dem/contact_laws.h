@@ -163,10 +163,12 @@ namespace interlock::dem
     const double kt    = response.tangential_stiffness;
     const double eta_t = damped ? law.damping * std::sqrt(m_eff * kt) : 0.;
     Vec3         spring_force = kt * xi; // on A: spring, or slider when sliding
-    Vec3         dashpot      = (-eta_n * approach_rate) * normal + eta_t * v_t; // on A
+    Vec3         tangential_dashpot;     // on A; stays zero for undamped laws (no flops)
+    if (damped)
+      tangential_dashpot = eta_t * v_t;
 
     const double limit    = law.friction * std::max(normal_force, 0.);
-    const Vec3   trial    = spring_force + eta_t * v_t;
+    const Vec3   trial    = spring_force + tangential_dashpot;
     const double trial_sq = norm_square(trial);
     if (trial_sq > limit * limit)
     {
@@ -178,17 +180,18 @@ namespace interlock::dem
       const Vec3 spring_before = spring_force - (kt * dt) * v_t;
       spring_force             = (limit / std::sqrt(trial_sq)) * trial;
       xi                       = (kt > 0. ? 1. / kt : 0.) * spring_force;
-      dashpot                  = (-eta_n * approach_rate) * normal;
+      tangential_dashpot       = {};
       dissipation.friction += 0.5 * dot(spring_before + spring_force, v_t) * dt -
                               0.5 * kt * (norm_square(xi) - xi_old_sq);
     }
     if (damped)
     {
+      const Vec3 dashpot = (-eta_n * approach_rate) * normal + tangential_dashpot; // on A
       dissipation.viscous += 0.5 * dot(memory.dashpot_force + dashpot, v_contact) * dt;
       memory.dashpot_force = dashpot;
     }
 
-    const Vec3 tangential_force = spring_force + (dashpot + (eta_n * approach_rate) * normal);
+    const Vec3 tangential_force = spring_force + tangential_dashpot;
     return tangential_force - normal_force * normal;
   }
 
