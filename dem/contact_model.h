@@ -29,7 +29,7 @@ namespace interlock::dem
     std::vector<HertzMindlin>    hertz_sphere, hertz_wall;
     std::vector<ElasticMaterial> elastic; ///< per sphere material (Hertz: time step)
 
-    /** One sphere material, linear springs; @p restitution sets the dashpots (1: none). */
+    /** One sphere material, linear springs (dashpots as set in each LinearSpring's damping). */
     static ContactModel linear(const LinearSpring &sphere_sphere, const LinearSpring &sphere_wall);
 
     /** One sphere material, Hertz–Mindlin; wall young = 0 makes walls rigid. */

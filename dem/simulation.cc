@@ -595,49 +595,20 @@ namespace interlock::dem
   double Simulation::elastic_energy(const std::vector<Law> &sphere_laws,
                                     const std::vector<Law> &wall_laws) const
   {
-    double             e = 0.;
+    // Normal spring energy plus 0.5 k_t |xi|^2 with the current k_t, over the active contacts.
+    double             e     = 0.;
     const unsigned int n_mat = contacts_.n_materials;
+    const auto        &r     = spheres_.radius;
     for (const ContactRecord &c : contacts())
     {
-      const std::uint32_t i = c.sphere;
-      if (c.is_wall)
-      {
-        e += wall_laws[spheres_.material[i]].normal_energy(c.overlap, spheres_.radius[i]);
-      }
-      else
-      {
-        const std::uint32_t j     = c.other;
-        const Law          &law   = sphere_laws[spheres_.material[i] * n_mat + spheres_.material[j]];
-        const double r_eff = spheres_.radius[i] * spheres_.radius[j] / (spheres_.radius[i] + spheres_.radius[j]);
-        e += law.normal_energy(c.overlap, r_eff);
-      }
+      const std::uint32_t i     = c.sphere;
+      const double        r_eff = c.is_wall ? r[i] : r[i] * r[c.other] / (r[i] + r[c.other]);
+      const Law          &law   = c.is_wall ?
+                                    wall_laws[spheres_.material[i]] :
+                                    sphere_laws[spheres_.material[i] * n_mat + spheres_.material[c.other]];
+      e += law.normal_energy(c.overlap, r_eff) +
+           0.5 * law.normal(c.overlap, r_eff).tangential_stiffness * norm_square(c.tangential_displacement);
     }
-    // Tangential springs: 0.5 k_t |xi|^2 with the current k_t.
-    for (std::size_t p = 0; p < pair_partner_.size(); ++p)
-      if (norm_square(pair_xi_[p]) > 0.)
-      {
-        const std::uint32_t i = pair_owner_[p], j = pair_partner_[p];
-        const double d       = norm(spheres_.position[j] - spheres_.position[i]);
-        const double overlap = spheres_.radius[i] + spheres_.radius[j] - d;
-        if (overlap <= 0.)
-          continue;
-        const double r_eff = spheres_.radius[i] * spheres_.radius[j] / (spheres_.radius[i] + spheres_.radius[j]);
-        const Law   &law   = sphere_laws[spheres_.material[i] * n_mat + spheres_.material[j]];
-        e += 0.5 * law.normal(overlap, r_eff).tangential_stiffness * norm_square(pair_xi_[p]);
-      }
-    for (std::size_t i = 0; i + 1 < wall_offset_.size(); ++i)
-      for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
-        if (norm_square(wall_xi_[k]) > 0.)
-        {
-          const double d = norm(walls_[wall_index_[k]].closest_point(spheres_.position[i]) -
-                                spheres_.position[i]);
-          const double overlap = spheres_.radius[i] - d;
-          if (overlap <= 0.)
-            continue;
-          const Law &law = wall_laws[spheres_.material[i]];
-          e += 0.5 * law.normal(overlap, spheres_.radius[i]).tangential_stiffness *
-               norm_square(wall_xi_[k]);
-        }
     return e;
   }
 
