@@ -345,12 +345,11 @@ namespace interlock::dem
 
     double friction = 0., viscous = 0., local = 0.;
 
-    // Pass 1, per owner sphere: the forces of its pairs (rows are contiguous), summed for the
-    // owner in registers and stored per pair for the partner. No write conflicts.
+    // Pass 1, per owner sphere: the forces of its pairs (rows are contiguous), stored per pair.
+    // No write conflicts, and no per-sphere sums: pass 2 reads each pair from both sides.
 #pragma omp parallel for schedule(static) reduction(+ : friction, viscous)
     for (long i = 0; i < n_spheres; ++i)
     {
-      Vec3         f_sum, nf_sum;
       const Vec3   xi_pos = x[i];
       const double ri     = r[i];
       for (std::uint32_t p = pair_offset[i]; p < pair_offset[i + 1]; ++p)
@@ -380,20 +379,16 @@ namespace interlock::dem
         const Vec3 f  = contact_force(sphere_laws[mat[i] * n_mat + mat[j]], normal, cut - d,
                                      ri * r[j] / cut, inv_m[i] + inv_m[j], v_c, dt, pair_xi[p],
                                      pair_memory[p], diss);
-        const Vec3 nf = cross(normal, f);
-        pair_force[p]  = {f, nf};
+        pair_force[p]  = {f, cross(normal, f)};
         pair_active[p] = 1;
-        f_sum += f;
-        nf_sum += nf;
         friction += diss.friction;
         viscous += diss.viscous;
       }
-      force[i]  = f_sum;
-      torque[i] = ri * nf_sum;
     }
 
-    // Pass 2, per sphere: the pairs in which it is the partner (fixed order), wall contacts,
-    // gravity, local damping, then the kicks (and drift) of velocity Verlet.
+    // Pass 2, per sphere: its pairs as owner, then as partner (a fixed order), wall contacts,
+    // gravity, local damping, then the kicks (and drift) of velocity Verlet. Reading the owner
+    // rows again costs less than storing and reloading per-sphere sums (48 bytes each way).
     const Vec3   g            = settings_.gravity;
     const double alpha        = settings_.local_damping;
     long         bad          = -1;
@@ -402,8 +397,14 @@ namespace interlock::dem
   reduction(max : bad, max_speed_sq)
     for (long i = 0; i < n_spheres; ++i)
     {
-      Vec3 f = force[i] + spheres_.mass[i] * g;
+      Vec3 f = spheres_.mass[i] * g;
       Vec3 nf;
+      for (std::uint32_t p = pair_offset[i]; p < pair_offset[i + 1]; ++p)
+        if (pair_active[p])
+        {
+          f += pair_force[p].force;
+          nf += pair_force[p].n_cross_f;
+        }
       for (std::uint32_t k = partner_offset[i]; k < partner_offset[i + 1]; ++k)
       {
         // The 1-byte flag stays in cache; reading the 48-byte force of an open pair would not.
@@ -413,7 +414,7 @@ namespace interlock::dem
         f -= pair_force[p].force;
         nf += pair_force[p].n_cross_f;
       }
-      Vec3 t = torque[i] + r[i] * nf;
+      Vec3 t = r[i] * nf;
 
       for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
       {
@@ -463,8 +464,8 @@ namespace interlock::dem
 
       if (kick != Kick::and_next_drift)
       {
-        // Fused steps need not store the total: the next pass 1 overwrites it, and only the
-        // state between calls of run_steps() is observed. (Saves 48 bytes a sphere a step.)
+        // Fused steps need not store the total: only the state between calls of run_steps()
+        // is observed. (Saves 48 bytes a sphere a step.)
         force[i]  = f;
         torque[i] = t;
       }
