@@ -12,8 +12,10 @@ add_library(interlock_dem STATIC
   progress.cc
   simulation.cc
   sphere_set.cc
+  clump.cc
   wall.cc
 )
 target_include_directories(interlock_dem PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(interlock_dem OpenMP::OpenMP_CXX)
+include(shape/sources.cmake)
+target_link_libraries(interlock_dem OpenMP::OpenMP_CXX Eigen3::Eigen)
 interlock_setup_target(interlock_dem)

@@ -7,7 +7,12 @@ namespace interlock::dem
   Tensor3 contact_stress(const Simulation &simulation, const Box &region)
   {
     const SphereSet &s = simulation.spheres();
-    Tensor3          sigma{};
+    // The arm runs from the centre of the body the sphere belongs to (a clump's centre of
+    // mass), so that forces inside a rigid body, which the sum never sees, need no arm.
+    auto centre = [&](const std::uint32_t i) {
+      return s.clump[i] == SphereSet::no_clump ? s.position[i] : simulation.clumps().position[s.clump[i]];
+    };
+    Tensor3 sigma{};
     auto add = [&](const Vec3 &f, const Vec3 &arm) {
       for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b)
@@ -15,10 +20,14 @@ namespace interlock::dem
     };
     for (const ContactRecord &c : simulation.contacts())
     {
-      if (region.contains(s.position[c.sphere]))
-        add(c.force_on_a, c.point - s.position[c.sphere]);
-      if (!c.is_wall && region.contains(s.position[c.other]))
-        add(-c.force_on_a, c.point - s.position[c.other]);
+      const Vec3 a = centre(c.sphere);
+      if (region.contains(a))
+        add(c.force_on_a, c.point - a);
+      if (c.is_wall)
+        continue;
+      const Vec3 b = centre(c.other);
+      if (region.contains(b))
+        add(-c.force_on_a, c.point - b);
     }
     const double v = region.volume();
     for (auto &row : sigma)

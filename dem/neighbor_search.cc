@@ -118,8 +118,9 @@ namespace interlock::dem
   }
 
   void NeighborSearch::find_pairs(const std::vector<Vec3> &x, const std::vector<double> &r,
-                                  PairRows &rows) const
+                                  PairRows &rows, const std::vector<std::uint32_t> *group) const
   {
+    constexpr std::uint32_t no_group = 0xffffffffu;
     const std::size_t n_spheres = x.size();
     rows.offset.assign(n_spheres + 1, 0);
     rows.partner.clear();
@@ -148,6 +149,7 @@ namespace interlock::dem
         const std::size_t before = mine.size();
         const Vec3        xi     = x[i];
         const double      ri     = r[i];
+        const std::uint32_t g_i  = group ? (*group)[i] : no_group;
         for (unsigned int l = level_of_[i]; l < levels_.size(); ++l)
         {
           const Level &level = levels_[l];
@@ -165,7 +167,7 @@ namespace interlock::dem
               for (std::uint32_t k = level.cell_start[c0]; k < level.cell_start[c1 + 1]; ++k)
               {
                 const std::uint32_t j = level.sphere[k];
-                if (same_level && j <= i)
+                if ((same_level && j <= i) || (g_i != no_group && (*group)[j] == g_i))
                   continue;
                 const double cut = ri + r[j] + skin_;
                 if (norm_square(x[j] - xi) < cut * cut)

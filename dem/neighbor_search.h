@@ -40,9 +40,10 @@ namespace interlock::dem
     std::vector<std::uint32_t> locality_order() const;
 
     /** All pairs within the skin, each once, rows in owner order. OpenMP-parallel, and the
-     * result does not depend on the number of threads. */
+     * result does not depend on the number of threads. With @p group, spheres of the same
+     * group other than 0xffffffff (members of one rigid body) are never paired. */
     void find_pairs(const std::vector<Vec3> &position, const std::vector<double> &radius,
-                    PairRows &rows) const;
+                    PairRows &rows, const std::vector<std::uint32_t> *group = nullptr) const;
 
     unsigned int n_levels() const { return static_cast<unsigned int>(levels_.size()); }
     double       cell_size(const unsigned int level) const { return levels_[level].h; }

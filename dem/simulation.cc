@@ -43,13 +43,22 @@ namespace interlock::dem
                   ExcMessage("Sphere " + std::to_string(spheres_.global_id[i]) +
                              " has a non-positive radius (" + fmt(spheres_.radius[i]) +
                              " m). Radii must be > 0."));
-      AssertThrow(spheres_.mass[i] > 0. && std::isfinite(spheres_.mass[i]),
+      AssertThrow(spheres_.motion[i] == SphereSet::Motion::clump_member ||
+                    (spheres_.mass[i] > 0. && std::isfinite(spheres_.mass[i])),
                   ExcMessage("Sphere " + std::to_string(spheres_.global_id[i]) +
                              " has a non-positive mass: check Particles/Density (> 0 kg/m^3)."));
       AssertThrow(is_finite(spheres_.position[i]) && is_finite(spheres_.velocity[i]),
                   ExcMessage("Sphere " + std::to_string(spheres_.global_id[i]) +
                              " has a non-finite position or velocity."));
     }
+
+    for (std::size_t c = 0; c < clumps_.size(); ++c)
+      AssertThrow(clumps_.mass[c] > 0. && std::isfinite(clumps_.mass[c]) &&
+                    is_finite(clumps_.position[c]) && is_finite(clumps_.velocity[c]) &&
+                    is_finite(clumps_.angular_momentum[c]),
+                  ExcMessage("Clump " + std::to_string(clumps_.global_id[c]) +
+                             " has a non-positive mass or a non-finite state: check its density "
+                             "(> 0 kg/m^3), position and velocity."));
 
     if (settings_.skin <= 0.)
     {
@@ -82,7 +91,7 @@ namespace interlock::dem
     std::ostringstream origin;
     for (std::size_t i = 0; i < spheres_.size(); ++i)
     {
-      if (spheres_.fixed[i])
+      if (spheres_.motion[i] != SphereSet::Motion::free)
         continue;
       const unsigned int mat = spheres_.material[i];
       const double       m   = spheres_.mass[i];
@@ -123,7 +132,205 @@ namespace interlock::dem
         }
       }
     }
+    // Clumps: translation sqrt(M/k_n); rotation sqrt(I_min/(k ρ²)) with ρ the bounding radius
+    // about the centre of mass, since normal forces on members exert torques on the body.
+    for (std::size_t c = 0; c < clumps_.size(); ++c)
+    {
+      const std::uint32_t first = clumps_.member[clumps_.member_offset[c]];
+      const unsigned int  mat   = spheres_.material[first];
+      double              k     = 0.;
+      if (contacts_.kind == ContactLawKind::linear)
+      {
+        k = std::max(contacts_.linear_wall[mat].normal_stiffness, contacts_.linear_wall[mat].tangential_stiffness);
+        for (unsigned int b = 0; b < contacts_.n_materials; ++b)
+          k = std::max({k, contacts_.linear_sphere[mat * contacts_.n_materials + b].normal_stiffness,
+                        contacts_.linear_sphere[mat * contacts_.n_materials + b].tangential_stiffness});
+      }
+      double dt = std::numeric_limits<double>::max();
+      std::string what;
+      const ClumpBody &shape = shapes_[clumps_.shape[c]];
+      if (k > 0.)
+      {
+        const Vec3  &I   = clumps_.principal_inertia[c];
+        const double rho = shape.bounding_radius();
+        const double dt_n = std::sqrt(clumps_.mass[c] / k);
+        const double dt_r = std::sqrt(std::min({I.x, I.y, I.z}) / (k * rho * rho));
+        dt   = std::min(dt_n, dt_r);
+        what = dt_n <= dt_r ? "sqrt(M/k)" : "sqrt(I_min/(k rho^2))";
+      }
+      else if (contacts_.kind == ContactLawKind::hertz_mindlin)
+      {
+        // The Rayleigh step of the smallest member, with the clump's bulk density.
+        const ElasticMaterial &e   = contacts_.elastic[mat];
+        const double           rho = clumps_.mass[c] / shape.volume;
+        const double           G   = e.young / (2. * (1. + e.poisson));
+        const double r_min = *std::min_element(shape.member_radius.begin(), shape.member_radius.end());
+        dt   = M_PI * r_min * std::sqrt(rho / G) / (0.1631 * e.poisson + 0.8766);
+        what = "Rayleigh step of the smallest member";
+      }
+      if (dt < critical_step_)
+      {
+        critical_step_ = dt;
+        origin.str("");
+        origin << what << " of clump " << clumps_.global_id[c];
+      }
+    }
     critical_origin_ = origin.str();
+  }
+
+  std::uint32_t Simulation::add_clump_body(const ClumpBody &shape)
+  {
+    AssertThrow(!shape.member_offset.empty() && shape.member_offset.size() == shape.member_radius.size() &&
+                  shape.volume > 0. && shape.principal_moments.x > 0.,
+                ExcMessage("Clump shape '" + shape.name +
+                           "' has no members or no volume: build it with make_clump_body()."));
+    shapes_.push_back(shape);
+    return static_cast<std::uint32_t>(shapes_.size() - 1);
+  }
+
+  std::size_t Simulation::add_clump(const std::uint32_t shape_index, const double density,
+                                    const Vec3 &position, const Quaternion &orientation,
+                                    const std::uint64_t first_sphere_id, const Vec3 &velocity,
+                                    const Vec3 &angular_velocity, const std::uint8_t material)
+  {
+    AssertThrow(!is_set_up_, ExcMessage("Clumps must be added before Simulation::setup()."));
+    AssertThrow(shape_index < shapes_.size(),
+                ExcMessage("Clump shape index " + std::to_string(shape_index) + " is not registered (" +
+                           std::to_string(shapes_.size()) + " shapes)."));
+    AssertThrow(density > 0. && std::isfinite(density),
+                ExcMessage("A clump density must be > 0 kg/m^3, got " + fmt(density) + "."));
+    const ClumpBody  &shape = shapes_[shape_index];
+    const std::size_t  c     = clumps_.size();
+    const double       mass  = density * shape.volume;
+    const Quaternion   q     = orientation.normalized();
+    const Vec3         I     = density * shape.principal_moments;
+    clumps_.global_id.push_back(first_sphere_id);
+    clumps_.shape.push_back(shape_index);
+    clumps_.mass.push_back(mass);
+    clumps_.inv_mass.push_back(1. / mass);
+    clumps_.principal_inertia.push_back(I);
+    clumps_.position.push_back(position);
+    clumps_.velocity.push_back(velocity);
+    clumps_.orientation.push_back(q);
+    // L = R I Rᵀ ω.
+    const RotationMatrix r(q);
+    const Vec3           wb = r.apply_transpose(angular_velocity);
+    clumps_.angular_momentum.push_back(r.apply({I.x * wb.x, I.y * wb.y, I.z * wb.z}));
+    clumps_.force.push_back({});
+    clumps_.torque.push_back({});
+    for (std::size_t k = 0; k < shape.member_offset.size(); ++k)
+    {
+      const std::size_t i = spheres_.add(first_sphere_id + k, position + r.apply(shape.member_offset[k]),
+                                         shape.member_radius[k], density, {}, {}, material);
+      spheres_.make_member(i, static_cast<std::uint32_t>(c), first_sphere_id, mass, shape.member_offset[k]);
+      clumps_.member.push_back(static_cast<std::uint32_t>(i));
+    }
+    clumps_.member_offset.push_back(static_cast<std::uint32_t>(clumps_.member.size()));
+    place_members(c, true);
+    return c;
+  }
+
+  void Simulation::index_clump_members()
+  {
+    if (clumps_.size() == 0)
+      return;
+    std::vector<std::uint32_t> &offset = clumps_.member_offset;
+    offset.assign(clumps_.size() + 1, 0);
+    for (std::size_t i = 0; i < spheres_.size(); ++i)
+      if (spheres_.clump[i] != SphereSet::no_clump)
+        ++offset[spheres_.clump[i] + 1];
+    for (std::size_t c = 0; c < clumps_.size(); ++c)
+      offset[c + 1] += offset[c];
+    clumps_.member.resize(offset.back());
+    std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
+    for (std::size_t i = 0; i < spheres_.size(); ++i)
+      if (spheres_.clump[i] != SphereSet::no_clump)
+        clumps_.member[fill[spheres_.clump[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  double Simulation::place_members(const std::size_t c, const bool move)
+  {
+    const RotationMatrix r(clumps_.orientation[c]);
+    const Vec3           X = clumps_.position[c];
+    const Vec3           omega = clumps_.angular_velocity(c);
+    double               max_sq = 0.;
+    for (std::uint32_t m = clumps_.member_offset[c]; m < clumps_.member_offset[c + 1]; ++m)
+    {
+      const std::uint32_t i = clumps_.member[m];
+      if (move)
+      {
+        const Vec3 x = X + r.apply(spheres_.body_offset[i]);
+        max_sq       = std::max(max_sq, norm_square(x - spheres_.position[i]));
+        spheres_.position[i] = x;
+      }
+      spheres_.velocity[i]         = clumps_.velocity[c] + cross(omega, spheres_.position[i] - X);
+      spheres_.angular_velocity[i] = omega;
+    }
+    return std::sqrt(max_sq);
+  }
+
+  void Simulation::integrate_clumps(const Kick kick)
+  {
+    const double dt    = settings_.time_step;
+    const double alpha = settings_.local_damping;
+    const Vec3   g     = settings_.gravity;
+    const long   n     = static_cast<long>(clumps_.size());
+    double       local = 0., max_move = 0.;
+    long         bad   = -1;
+#pragma omp parallel for schedule(static) reduction(+ : local) reduction(max : max_move, bad)
+    for (long c = 0; c < n; ++c)
+    {
+      // Member forces and torques reduced to the body, in member order (deterministic).
+      const Vec3 X = clumps_.position[c];
+      Vec3       f = clumps_.mass[c] * g, t;
+      for (std::uint32_t m = clumps_.member_offset[c]; m < clumps_.member_offset[c + 1]; ++m)
+      {
+        const std::uint32_t i = clumps_.member[m];
+        f += spheres_.force[i];
+        t += spheres_.torque[i] + cross(spheres_.position[i] - X, spheres_.force[i]);
+      }
+      if (alpha > 0.)
+      {
+        const Vec3 v = clumps_.velocity[c], omega = clumps_.angular_velocity(c);
+        for (int k = 0; k < 3; ++k)
+        {
+          const double df = alpha * std::abs(f[k]) * (v[k] > 0. ? 1. : (v[k] < 0. ? -1. : 0.));
+          const double dm = alpha * std::abs(t[k]) * (omega[k] > 0. ? 1. : (omega[k] < 0. ? -1. : 0.));
+          f[k] -= df;
+          t[k] -= dm;
+          local += (df * v[k] + dm * omega[k]) * dt;
+        }
+      }
+      clumps_.force[c]  = f;
+      clumps_.torque[c] = t;
+      if (kick == Kick::none)
+        continue;
+      const double h = kick == Kick::and_next_drift ? dt : 0.5 * dt;
+      clumps_.velocity[c] += (h * clumps_.inv_mass[c]) * f;
+      clumps_.angular_momentum[c] += h * t;
+      if (kick == Kick::and_next_drift)
+      {
+        clumps_.position[c] += dt * clumps_.velocity[c];
+        clumps_.orientation[c] = free_rotation(clumps_.orientation[c], clumps_.angular_momentum[c],
+                                               clumps_.principal_inertia[c], dt);
+      }
+      if (!(norm_square(clumps_.velocity[c]) + norm_square(clumps_.angular_momentum[c]) <
+            std::numeric_limits<double>::max()))
+        bad = std::max(bad, c);
+      else
+        max_move = std::max(max_move, place_members(c, kick == Kick::and_next_drift));
+    }
+    displacement_bound_ += max_move;
+    dissipated_local_ += local;
+    if (bad >= 0)
+    {
+      std::ostringstream msg;
+      msg << "Non-finite force or motion at step " << step_ << " (t = " << time_ << " s) on clump "
+          << clumps_.global_id[bad] << ". Likely cause: the time step is too large for the contact "
+          << "stiffness (critical step " << fmt(critical_step_) << " s), or clumps were "
+          << "generated overlapping.";
+      AssertThrow(false, ExcMessage(msg.str()));
+    }
   }
 
   void Simulation::check_initial_state()
@@ -169,6 +376,7 @@ namespace interlock::dem
       spheres_.permute(order);
       for (std::size_t k = 0; k < n; ++k)
         new_of_old[order[k]] = static_cast<std::uint32_t>(k);
+      index_clump_members();
       search_.bin(spheres_.position, spheres_.radius, settings_.skin);
     }
 
@@ -209,7 +417,8 @@ namespace interlock::dem
     };
 
     NeighborSearch::PairRows rows;
-    search_.find_pairs(spheres_.position, spheres_.radius, rows);
+    search_.find_pairs(spheres_.position, spheres_.radius, rows,
+                       clumps_.size() > 0 ? &spheres_.clump : nullptr);
     pair_offset_.swap(rows.offset);
     pair_partner_.swap(rows.partner);
     const std::size_t n_pairs = pair_partner_.size();
@@ -449,9 +658,10 @@ namespace interlock::dem
         viscous += diss.viscous;
       }
 
-      if (alpha > 0.)
+      const SphereSet::Motion motion = spheres_.motion[i];
+      if (alpha > 0. && motion == SphereSet::Motion::free)
       {
-        // PFC local damping: each component reduced by alpha |F_k| against the velocity.
+        // PFC local damping (clumps: on the body, in integrate_clumps()): each component reduced by alpha |F_k| against the velocity.
         for (int c = 0; c < 3; ++c)
         {
           const double df = alpha * std::abs(f[c]) * (v[i][c] > 0. ? 1. : (v[i][c] < 0. ? -1. : 0.));
@@ -462,14 +672,14 @@ namespace interlock::dem
         }
       }
 
-      if (kick != Kick::and_next_drift)
+      if (kick != Kick::and_next_drift || motion == SphereSet::Motion::clump_member)
       {
         // Fused steps need not store the total: only the state between calls of run_steps()
-        // is observed. (Saves 48 bytes a sphere a step.)
+        // is observed (saves 48 bytes a sphere a step); clumps reduce their members' totals.
         force[i]  = f;
         torque[i] = t;
       }
-      if (kick != Kick::none && !spheres_.fixed[i])
+      if (kick != Kick::none && motion == SphereSet::Motion::free)
       {
         // Second half kick of this step; fused with the first half kick and the drift of the
         // next step when another step follows (same arithmetic, one pass less).
@@ -500,6 +710,9 @@ namespace interlock::dem
           << "generated overlapping or at coincident positions.";
       AssertThrow(false, ExcMessage(msg.str()));
     }
+
+    if (clumps_.size() > 0)
+      integrate_clumps(kick);
 
     // Wall totals in a fixed order (deterministic).
     std::vector<Vec3> &centroid = wall_centroid_;
@@ -534,7 +747,7 @@ namespace interlock::dem
     // First half kick and drift of the first step; later ones are fused into the force pass.
 #pragma omp parallel for schedule(static)
     for (long i = 0; i < n_spheres; ++i)
-      if (!spheres_.fixed[i])
+      if (spheres_.motion[i] == SphereSet::Motion::free)
       {
         spheres_.velocity[i] += (0.5 * dt * spheres_.inv_mass[i]) * spheres_.force[i];
         spheres_.angular_velocity[i] += (0.5 * dt * spheres_.inv_inertia[i]) * spheres_.torque[i];
@@ -544,6 +757,17 @@ namespace interlock::dem
     for (long i = 0; i < n_spheres; ++i)
       max_speed_sq = std::max(max_speed_sq, norm_square(spheres_.velocity[i]));
     displacement_bound_ += std::sqrt(max_speed_sq) * dt;
+    double max_move = 0.;
+    for (std::size_t c = 0; c < clumps_.size(); ++c)
+    {
+      clumps_.velocity[c] += (0.5 * dt * clumps_.inv_mass[c]) * clumps_.force[c];
+      clumps_.angular_momentum[c] += (0.5 * dt) * clumps_.torque[c];
+      clumps_.position[c] += dt * clumps_.velocity[c];
+      clumps_.orientation[c] = free_rotation(clumps_.orientation[c], clumps_.angular_momentum[c],
+                                             clumps_.principal_inertia[c], dt);
+      max_move = std::max(max_move, place_members(c, true));
+    }
+    displacement_bound_ += max_move;
 
     for (std::uint64_t s = 0; s < n_steps; ++s)
     {
@@ -620,9 +844,15 @@ namespace interlock::dem
     {
       const double m = spheres_.mass[i];
       b.kinetic_translational += 0.5 * m * norm_square(spheres_.velocity[i]);
-      if (!spheres_.fixed[i])
+      if (spheres_.motion[i] == SphereSet::Motion::free)
         b.kinetic_rotational += 0.5 / spheres_.inv_inertia[i] * norm_square(spheres_.angular_velocity[i]);
       b.gravitational -= m * dot(settings_.gravity, spheres_.position[i]);
+    }
+    for (std::size_t c = 0; c < clumps_.size(); ++c)
+    {
+      b.kinetic_translational += 0.5 * clumps_.mass[c] * norm_square(clumps_.velocity[c]);
+      b.kinetic_rotational += clumps_.rotational_energy(c);
+      b.gravitational -= clumps_.mass[c] * dot(settings_.gravity, clumps_.position[c]);
     }
     b.elastic = contacts_.kind == ContactLawKind::linear ?
                   elastic_energy(contacts_.linear_sphere, contacts_.linear_wall) :
@@ -673,6 +903,6 @@ namespace interlock::dem
     const std::size_t rows  = (pair_offset_.capacity() + partner_offset_.capacity() + wall_offset_.capacity()) *
                              sizeof(std::uint32_t);
     const std::size_t walls = wall_index_.capacity() * (sizeof(std::uint32_t) + 3 * sizeof(Vec3));
-    return spheres_.memory_consumption() + pairs + rows + walls;
+    return spheres_.memory_consumption() + clumps_.memory_consumption() + pairs + rows + walls;
   }
 } // namespace interlock::dem

@@ -1,6 +1,8 @@
 #ifndef interlock_dem_simulation_h
 #define interlock_dem_simulation_h
 
+#include <dem/clump.h>
+#include <dem/clump_set.h>
 #include <dem/contact_model.h>
 #include <dem/neighbor_search.h>
 #include <dem/sphere_set.h>
@@ -74,10 +76,27 @@ namespace interlock::dem
 
     SphereSet         &spheres() { return spheres_; }
     const SphereSet   &spheres() const { return spheres_; }
+    const ClumpSet    &clumps() const { return clumps_; }
+    const std::vector<ClumpBody> &clump_bodies() const { return shapes_; }
     std::vector<Wall> &walls() { return walls_; }
     const std::vector<Wall> &walls() const { return walls_; }
     const ContactModel &contact_model() const { return contacts_; }
     const SimulationSettings &settings() const { return settings_; }
+
+    /** Register a clump shape (body frame, see make_clump_body()); returns its index. */
+    std::uint32_t add_clump_body(const ClumpBody &shape);
+
+    /**
+     * Add a rigid clump of shape @p shape_index and @p density (kg/m³) with its centre of mass
+     * at @p position, body frame turned by @p orientation (body → world), moving with
+     * @p velocity (m/s) and @p angular_velocity (rad/s, world frame). Its member spheres get the
+     * global ids @p first_sphere_id, +1, …, and the clump's body id is @p first_sphere_id.
+     * Call before setup(). Returns the local clump index.
+     */
+    std::size_t add_clump(std::uint32_t shape_index, double density, const Vec3 &position,
+                          const Quaternion &orientation, std::uint64_t first_sphere_id,
+                          const Vec3 &velocity = {}, const Vec3 &angular_velocity = {},
+                          std::uint8_t material = 0);
 
     /**
      * Check the system (radii, masses, time step, initial overlaps), build the neighbour lists
@@ -136,6 +155,14 @@ namespace interlock::dem
                         Kick kick);
 
     void rebuild_neighbor_lists();
+    /** Member rows of the clumps from the spheres' clump indices (after a re-sort). */
+    void index_clump_members();
+    /** Clumps after the member forces of this step: reduce them to each body, damp, kick and
+     * (when @p kick says so) drift and rotate, then place the members. */
+    void integrate_clumps(Kick kick);
+    /** Member positions (if @p move), velocities and spin from the pose of clump @p c;
+     * returns the largest member displacement (m). */
+    double place_members(std::size_t c, bool move);
     /** Largest sphere displacement since the last rebuild (m). */
     double max_displacement() const;
     void estimate_critical_time_step();
@@ -144,6 +171,8 @@ namespace interlock::dem
     ContactModel       contacts_;
     SimulationSettings settings_;
     SphereSet          spheres_;
+    ClumpSet           clumps_;
+    std::vector<ClumpBody> shapes_;
     std::vector<Wall>  walls_;
     NeighborSearch     search_;
 

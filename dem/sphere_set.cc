@@ -12,7 +12,9 @@ namespace interlock::dem
     global_id.push_back(gid);
     body.push_back(gid);
     material.push_back(mat);
-    fixed.push_back(0);
+    motion.push_back(Motion::free);
+    clump.push_back(no_clump);
+    body_offset.push_back({});
     radius.push_back(r);
     mass.push_back(m);
     inv_mass.push_back(1. / m);
@@ -28,11 +30,23 @@ namespace interlock::dem
 
   void SphereSet::fix(const std::size_t i)
   {
-    fixed[i]            = 1;
+    motion[i]           = Motion::fixed;
     inv_mass[i]         = 0.;
     inv_inertia[i]      = 0.;
     velocity[i]         = {};
     angular_velocity[i] = {};
+  }
+
+  void SphereSet::make_member(const std::size_t i, const std::uint32_t clump_index,
+                              const std::uint64_t body_id, const double clump_mass, const Vec3 &offset)
+  {
+    motion[i]      = Motion::clump_member;
+    clump[i]       = clump_index;
+    body[i]        = body_id;
+    body_offset[i] = offset;
+    mass[i]        = 0.;
+    inv_mass[i]    = 1. / clump_mass;
+    inv_inertia[i] = 0.;
   }
 
   namespace
@@ -53,10 +67,14 @@ namespace interlock::dem
     std::vector<std::uint8_t>  s8;
     std::vector<double>        sd;
     std::vector<Vec3>          sv;
+    std::vector<Motion>        sm;
+    std::vector<std::uint32_t> s32;
     apply(global_id, order, s64);
     apply(body, order, s64);
     apply(material, order, s8);
-    apply(fixed, order, s8);
+    apply(motion, order, sm);
+    apply(clump, order, s32);
+    apply(body_offset, order, sv);
     apply(radius, order, sd);
     apply(mass, order, sd);
     apply(inv_mass, order, sd);
@@ -71,7 +89,8 @@ namespace interlock::dem
 
   void SphereSet::reserve(const std::size_t n)
   {
-    global_id.reserve(n), body.reserve(n), material.reserve(n), fixed.reserve(n);
+    global_id.reserve(n), body.reserve(n), material.reserve(n), motion.reserve(n);
+    clump.reserve(n), body_offset.reserve(n);
     radius.reserve(n), mass.reserve(n), inv_mass.reserve(n), inv_inertia.reserve(n);
     position.reserve(n), velocity.reserve(n), angular_velocity.reserve(n);
     force.reserve(n), torque.reserve(n), position_at_rebuild.reserve(n);
@@ -79,6 +98,7 @@ namespace interlock::dem
 
   std::size_t SphereSet::memory_consumption() const
   {
-    return size() * (2 * sizeof(std::uint64_t) + 2 + 4 * sizeof(double) + 6 * sizeof(Vec3));
+    return size() * (2 * sizeof(std::uint64_t) + 2 + sizeof(std::uint32_t) + 4 * sizeof(double) +
+                     7 * sizeof(Vec3));
   }
 } // namespace interlock::dem

@@ -13,19 +13,33 @@ namespace interlock::dem
    * change when the spheres are re-sorted for memory locality; the global id does not, and is
    * what output, contact history hand-over and (later) MPI exchange use.
    *
-   * A free sphere is its own body (body == global id). Clumps and geogrids (later issues) group
-   * spheres into bodies.
+   * A free sphere is its own body (body == global id). A clump member belongs to the body of its
+   * clump (body == the clump's global id) and moves with it; geogrids (a later issue) group free
+   * spheres by bonds.
    */
   struct SphereSet
   {
+    /** How a sphere moves: integrated on its own, held still, or carried by its clump. */
+    enum class Motion : std::uint8_t
+    {
+      free,
+      fixed,
+      clump_member
+    };
+    static constexpr std::uint32_t no_clump = 0xffffffffu;
+
     std::vector<std::uint64_t> global_id;
     std::vector<std::uint64_t> body;
     std::vector<std::uint8_t>  material;  ///< index into the contact-law table
-    std::vector<std::uint8_t>  fixed;     ///< 1: velocity held at zero (clamps, supports)
+    std::vector<Motion>        motion;
+    std::vector<std::uint32_t> clump;     ///< local index in the ClumpSet, or no_clump
+    std::vector<Vec3>          body_offset; ///< clump members: centre in the body frame (m)
     std::vector<double>        radius;    ///< m
-    std::vector<double>        mass;      ///< kg
-    std::vector<double>        inv_mass;  ///< 1/kg, 0 for fixed spheres
-    std::vector<double>        inv_inertia; ///< 1/(kg m²), solid sphere I = (2/5) m r²; 0 if fixed
+    /** kg; a clump member carries none (its clump has the mass of the union volume) */
+    std::vector<double>        mass;
+    /** 1/kg, 0 for fixed spheres; a member has its clump's (the effective mass of contacts) */
+    std::vector<double>        inv_mass;
+    std::vector<double>        inv_inertia; ///< 1/(kg m²), solid sphere I = (2/5) m r²; 0 if not free
     std::vector<Vec3>          position;  ///< m
     std::vector<Vec3>          velocity;  ///< m/s
     std::vector<Vec3>          angular_velocity; ///< rad/s
@@ -42,6 +56,11 @@ namespace interlock::dem
 
     /** Hold sphere @p i fixed (zero velocity, infinite mass in contacts). */
     void fix(std::size_t i);
+
+    /** Make sphere @p i a member of clump @p clump_index (body @p body_id) of mass @p clump_mass
+     * at @p offset in the clump's body frame. */
+    void make_member(std::size_t i, std::uint32_t clump_index, std::uint64_t body_id,
+                     double clump_mass, const Vec3 &offset);
 
     /** Reorder: new local index k holds what was at @p order[k]. */
     void permute(const std::vector<std::uint32_t> &order);

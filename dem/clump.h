@@ -1,0 +1,79 @@
+#ifndef interlock_dem_clump_h
+#define interlock_dem_clump_h
+
+#include <dem/quaternion.h>
+#include <dem/vec3.h>
+
+#include <string>
+#include <vector>
+
+namespace interlock::dem
+{
+  /**
+   * The shape of a clump as given: member spheres (centres in m, radii in m) in the frame of
+   * its source (a scanned particle, a generated aggregate). Members may overlap.
+   */
+  struct ClumpTemplate
+  {
+    std::string         name;
+    std::vector<Vec3>   centre;
+    std::vector<double> radius;
+
+    std::size_t n_members() const { return centre.size(); }
+  };
+
+  /**
+   * Volume, centroid and second moments of the union of a template's spheres, per unit density
+   * (overlaps counted once), with the integration's error estimate.
+   *
+   * The integral runs over columns parallel to z on an n × n grid in x–y: along each column
+   * the union of the spheres' chords is exact (merged intervals), so only the 2-D midpoint rule
+   * in x–y is approximate. The grid is refined (n doubled) until the volume and the principal
+   * moments change by less than the tolerance between refinements; the last change is the
+   * reported error estimate (conservative: the midpoint error falls about 2–3× per doubling).
+   */
+  struct UnionMassProperties
+  {
+    double       volume = 0.;          ///< m³
+    Vec3         centroid;             ///< m, template frame
+    double       inertia[3][3] = {};   ///< ∫ (|r|² δ_ij − r_i r_j) dV about the centroid (m⁵)
+    double       relative_error = 0.;  ///< estimate, for volume and principal moments
+    unsigned int resolution = 0;       ///< columns per side of the final grid
+  };
+
+  /**
+   * Union mass properties of @p shape to a relative error @p tolerance (stops with an error
+   * naming the template if 2048 columns per side do not reach it).
+   */
+  UnionMassProperties union_mass_properties(const ClumpTemplate &shape, double tolerance = 1e-3);
+
+  /**
+   * A template prepared for the time loop: members in the body frame (origin at the centroid,
+   * axes along the principal axes of inertia, right-handed, moments ascending), and the
+   * orientation of the body frame in the template frame.
+   */
+  struct ClumpBody
+  {
+    std::string         name;
+    std::vector<Vec3>   member_offset;  ///< body frame (m)
+    std::vector<double> member_radius;  ///< m
+    double              volume = 0.;    ///< m³ of the union
+    Vec3                principal_moments;  ///< per unit density, ascending (m⁵)
+    Quaternion          body_to_template;   ///< orientation of the principal frame
+    Vec3                template_centroid;  ///< m
+    double              relative_error = 0.; ///< of volume and moments (UnionMassProperties)
+
+    /** Largest distance from the centroid to a member surface (m). */
+    double bounding_radius() const;
+    /** Diameter of the sphere of the same volume (m). */
+    double equivalent_diameter() const;
+  };
+
+  /** Mass properties and principal frame of @p shape (see union_mass_properties()). */
+  ClumpBody make_clump_body(const ClumpTemplate &shape, double tolerance = 1e-3);
+
+  /** @p shape scaled about its centroid by @p factor (> 0): lengths ×f, volume ×f³, moments ×f⁵. */
+  ClumpBody scaled(const ClumpBody &shape, double factor);
+} // namespace interlock::dem
+
+#endif

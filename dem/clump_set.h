@@ -1,0 +1,98 @@
+#ifndef interlock_dem_clump_set_h
+#define interlock_dem_clump_set_h
+
+#include <dem/quaternion.h>
+#include <dem/vec3.h>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace interlock::dem
+{
+  /**
+   * The rigid clumps of a DEM system as a structure of arrays, indexed by local clump index.
+   * Member spheres live in the SphereSet (motion clump_member, clump = this index); the rows
+   * member_offset/member list them by local sphere index and are rebuilt whenever the spheres
+   * are re-sorted.
+   *
+   * The rotational state is the angular momentum in the world frame, L, with the orientation q
+   * (body → world) and the principal moments I (body frame): ω = R I⁻¹ Rᵀ L. Storing L makes
+   * torque-free motion conserve it exactly; see free_rotation().
+   */
+  struct ClumpSet
+  {
+    std::vector<std::uint64_t> global_id;  ///< body id (shared id space with free spheres)
+    std::vector<std::uint32_t> shape;      ///< index of the shape it was made from
+    std::vector<double>        mass;       ///< kg, density × union volume
+    std::vector<double>        inv_mass;   ///< 1/kg
+    std::vector<Vec3>          principal_inertia;  ///< kg m², body frame
+    std::vector<Vec3>          position;           ///< centre of mass (m)
+    std::vector<Vec3>          velocity;           ///< m/s
+    std::vector<Quaternion>    orientation;        ///< body → world
+    std::vector<Vec3>          angular_momentum;   ///< world frame (kg m²/s)
+    std::vector<Vec3>          force;              ///< N, total of the last step
+    std::vector<Vec3>          torque;             ///< N m about the centre of mass
+    std::vector<std::uint32_t> member_offset{0};   ///< rows into member
+    std::vector<std::uint32_t> member;             ///< local sphere indices
+
+    std::size_t size() const { return mass.size(); }
+
+    /** ω in the world frame (rad/s). */
+    Vec3 angular_velocity(const std::size_t c) const
+    {
+      const RotationMatrix r(orientation[c]);
+      const Vec3           lb = r.apply_transpose(angular_momentum[c]);
+      const Vec3          &I  = principal_inertia[c];
+      return r.apply({lb.x / I.x, lb.y / I.y, lb.z / I.z});
+    }
+
+    /** ½ Lᵀ ω (J). */
+    double rotational_energy(const std::size_t c) const
+    {
+      return 0.5 * dot(angular_momentum[c], angular_velocity(c));
+    }
+
+    /** Bytes held by the arrays. */
+    std::size_t memory_consumption() const
+    {
+      return size() * (8 + 4 + 16 + 6 * sizeof(Vec3) + sizeof(Quaternion) + 4) + member.size() * 4;
+    }
+  };
+
+  /**
+   * Torque-free rotation of a rigid body over @p dt: the NO_SQUISH splitting of Miller et al.
+   * (2002, J. Chem. Phys. 116:8649, doi:10.1063/1.1473654) — exact rotations about the body
+   * axes 3, 2, 1, 2, 3 for dt/2, dt/2, dt, dt/2, dt/2. Each sub-rotation is exact, so the
+   * scheme is symplectic and time-reversible: the rotational energy error stays bounded,
+   * O((ω dt)²), and never drifts. The world-frame angular momentum @p l is not touched, so it
+   * is conserved exactly. Returns the new orientation.
+   */
+  inline Quaternion free_rotation(const Quaternion &q, const Vec3 &l, const Vec3 &inertia,
+                                  const double dt)
+  {
+    Vec3       lb = RotationMatrix(q).apply_transpose(l);
+    Quaternion p  = q;
+    // Rotate the body by angle φ = τ L_k / I_k about its axis k: q ← q (cos φ/2, sin φ/2 e_k),
+    // and the body-frame components of the fixed vector L by −φ.
+    auto turn = [&](const int k, const double tau) {
+      const double phi = tau * lb[k] / inertia[k];
+      const double c = std::cos(phi), s = std::sin(phi);
+      const int    a = (k + 1) % 3, b = (k + 2) % 3;
+      const double la = lb[a], lb_b = lb[b];
+      lb[a]           = c * la + s * lb_b;
+      lb[b]           = -s * la + c * lb_b;
+      Vec3 axis;
+      axis[k] = 1.;
+      p       = p * Quaternion::from_axis_angle(axis, phi);
+    };
+    turn(2, 0.5 * dt);
+    turn(1, 0.5 * dt);
+    turn(0, dt);
+    turn(1, 0.5 * dt);
+    turn(2, 0.5 * dt);
+    return p.normalized();
+  }
+} // namespace interlock::dem
+
+#endif

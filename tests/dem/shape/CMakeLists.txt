@@ -1,0 +1,1 @@
+# Tests of dem/shape (surface meshes, sphere filling, generated aggregates, gradings).
