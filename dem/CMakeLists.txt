@@ -12,7 +12,9 @@ add_library(interlock_dem STATIC
   progress.cc
   simulation.cc
   sphere_set.cc
+  checkpoint.cc
   clump.cc
+  specimen.cc
   wall.cc
 )
 target_include_directories(interlock_dem PUBLIC ${PROJECT_SOURCE_DIR})

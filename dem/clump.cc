@@ -23,14 +23,14 @@ namespace interlock::dem
       double second[3][3] = {};
     };
 
-    Moments column_moments(const ClumpTemplate &shape, const Vec3 &lo, const Vec3 &hi,
+    Moments column_moments(const ClumpShape &shape, const Vec3 &lo, const Vec3 &hi,
                            const unsigned int n)
     {
       const double hx = (hi.x - lo.x) / n, hy = (hi.y - lo.y) / n;
       const double area = hx * hy;
       Moments      m;
       std::vector<std::pair<double, double>> chords;
-      chords.reserve(shape.n_members());
+      chords.reserve(shape.n_spheres());
       for (unsigned int a = 0; a < n; ++a)
       {
         const double x = lo.x + (a + 0.5) * hx;
@@ -38,10 +38,10 @@ namespace interlock::dem
         {
           const double y = lo.y + (b + 0.5) * hy;
           chords.clear();
-          for (std::size_t k = 0; k < shape.n_members(); ++k)
+          for (std::size_t k = 0; k < shape.n_spheres(); ++k)
           {
-            const Vec3  &c  = shape.centre[k];
-            const double r2 = shape.radius[k] * shape.radius[k] - (x - c.x) * (x - c.x) - (y - c.y) * (y - c.y);
+            const Vec3  &c  = shape.centres[k];
+            const double r2 = shape.radii[k] * shape.radii[k] - (x - c.x) * (x - c.x) - (y - c.y) * (y - c.y);
             if (r2 > 0.)
             {
               const double half = std::sqrt(r2);
@@ -123,23 +123,23 @@ namespace interlock::dem
     }
   } // namespace
 
-  UnionMassProperties union_mass_properties(const ClumpTemplate &shape, const double tolerance)
+  UnionMassProperties union_mass_properties(const ClumpShape &shape, const double tolerance)
   {
-    const std::string what = "Clump template '" + shape.name + "'";
-    AssertThrow(shape.n_members() > 0 && shape.radius.size() == shape.n_members(),
+    const std::string what = "Clump shape '" + shape.name + "'";
+    AssertThrow(shape.n_spheres() > 0 && shape.radii.size() == shape.n_spheres(),
                 ExcMessage(what + " has no member spheres (or centres and radii differ in number)."));
     AssertThrow(tolerance > 0. && tolerance < 0.1,
                 ExcMessage("The mass-property tolerance must lie in (0, 0.1), got " + fmt(tolerance) + "."));
     Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-    for (std::size_t k = 0; k < shape.n_members(); ++k)
+    for (std::size_t k = 0; k < shape.n_spheres(); ++k)
     {
-      AssertThrow(shape.radius[k] > 0. && std::isfinite(shape.radius[k]) && is_finite(shape.centre[k]),
+      AssertThrow(shape.radii[k] > 0. && std::isfinite(shape.radii[k]) && is_finite(shape.centres[k]),
                   ExcMessage(what + ": member " + std::to_string(k) +
                              " has a non-positive or non-finite radius or centre."));
       for (int i = 0; i < 3; ++i)
       {
-        lo[i] = std::min(lo[i], shape.centre[k][i] - shape.radius[k]);
-        hi[i] = std::max(hi[i], shape.centre[k][i] + shape.radius[k]);
+        lo[i] = std::min(lo[i], shape.centres[k][i] - shape.radii[k]);
+        hi[i] = std::max(hi[i], shape.centres[k][i] + shape.radii[k]);
       }
     }
 
@@ -165,7 +165,7 @@ namespace interlock::dem
     return previous;
   }
 
-  ClumpBody make_clump_body(const ClumpTemplate &shape, const double tolerance)
+  ClumpBody make_clump_body(const ClumpShape &shape, const double tolerance)
   {
     const UnionMassProperties p      = union_mass_properties(shape, tolerance);
     const auto                solver = principal(p);
@@ -178,15 +178,16 @@ namespace interlock::dem
     ClumpBody out;
     out.name              = shape.name;
     out.volume            = p.volume;
+    out.solid_volume      = shape.fidelity.mesh_volume > 0. ? shape.fidelity.mesh_volume : p.volume;
     out.principal_moments = {solver.eigenvalues()(0), solver.eigenvalues()(1), solver.eigenvalues()(2)};
     out.body_to_template  = quaternion_from_columns(c0, c1, c2);
     out.template_centroid = p.centroid;
     out.relative_error    = p.relative_error;
-    for (std::size_t k = 0; k < shape.n_members(); ++k)
+    for (std::size_t k = 0; k < shape.n_spheres(); ++k)
     {
-      const Vec3 d = shape.centre[k] - p.centroid;
+      const Vec3 d = shape.centres[k] - p.centroid;
       out.member_offset.push_back({dot(c0, d), dot(c1, d), dot(c2, d)});
-      out.member_radius.push_back(shape.radius[k]);
+      out.member_radius.push_back(shape.radii[k]);
     }
     return out;
   }
@@ -199,7 +200,7 @@ namespace interlock::dem
     return r;
   }
 
-  double ClumpBody::equivalent_diameter() const { return std::cbrt(6. * volume / M_PI); }
+  double ClumpBody::equivalent_diameter() const { return std::cbrt(6. * solid_volume / M_PI); }
 
   ClumpBody scaled(const ClumpBody &shape, const double factor)
   {
@@ -213,6 +214,7 @@ namespace interlock::dem
     }
     out.template_centroid = factor * out.template_centroid;
     out.volume *= factor * factor * factor;
+    out.solid_volume *= factor * factor * factor;
     out.principal_moments = std::pow(factor, 5) * out.principal_moments;
     return out;
   }

@@ -2,6 +2,7 @@
 #define interlock_dem_clump_h
 
 #include <dem/quaternion.h>
+#include <dem/shape/clump_shape.h>
 #include <dem/vec3.h>
 
 #include <string>
@@ -10,20 +11,8 @@
 namespace interlock::dem
 {
   /**
-   * The shape of a clump as given: member spheres (centres in m, radii in m) in the frame of
-   * its source (a scanned particle, a generated aggregate). Members may overlap.
-   */
-  struct ClumpTemplate
-  {
-    std::string         name;
-    std::vector<Vec3>   centre;
-    std::vector<double> radius;
-
-    std::size_t n_members() const { return centre.size(); }
-  };
-
-  /**
-   * Volume, centroid and second moments of the union of a template's spheres, per unit density
+   * Volume, centroid and second moments of the union of a clump shape's spheres (in the frame
+   * of its source, see ClumpShape in dem/shape/clump_shape.h), per unit density
    * (overlaps counted once), with the integration's error estimate.
    *
    * The integral runs over columns parallel to z on an n × n grid in x–y: along each column
@@ -45,12 +34,17 @@ namespace interlock::dem
    * Union mass properties of @p shape to a relative error @p tolerance (stops with an error
    * naming the template if 2048 columns per side do not reach it).
    */
-  UnionMassProperties union_mass_properties(const ClumpTemplate &shape, double tolerance = 1e-3);
+  UnionMassProperties union_mass_properties(const ClumpShape &shape, double tolerance = 1e-3);
 
   /**
-   * A template prepared for the time loop: members in the body frame (origin at the centroid,
-   * axes along the principal axes of inertia, right-handed, moments ascending), and the
-   * orientation of the body frame in the template frame.
+   * A clump shape prepared for the time loop: members in the body frame (origin at the
+   * centroid, axes along the principal axes of inertia, right-handed, moments ascending), and
+   * the orientation of the body frame in the shape's frame.
+   *
+   * Mass: a sphere fill from inside a scanned grain holds less volume than the grain (70–90 %
+   * for 8–20 spheres, docs/shapes.md). The grain's mass is that of its solid volume — the
+   * source surface's where known, else the union's — and the moments are the union's scaled by
+   * solid_volume / volume (same distribution of mass, the right total).
    */
   struct ClumpBody
   {
@@ -58,6 +52,7 @@ namespace interlock::dem
     std::vector<Vec3>   member_offset;  ///< body frame (m)
     std::vector<double> member_radius;  ///< m
     double              volume = 0.;    ///< m³ of the union
+    double              solid_volume = 0.; ///< m³ that carries the grain's mass
     Vec3                principal_moments;  ///< per unit density, ascending (m⁵)
     Quaternion          body_to_template;   ///< orientation of the principal frame
     Vec3                template_centroid;  ///< m
@@ -65,14 +60,14 @@ namespace interlock::dem
 
     /** Largest distance from the centroid to a member surface (m). */
     double bounding_radius() const;
-    /** Diameter of the sphere of the same volume (m). */
+    /** Diameter of the sphere of the solid volume (m). */
     double equivalent_diameter() const;
   };
 
   /** Mass properties and principal frame of @p shape (see union_mass_properties()). */
-  ClumpBody make_clump_body(const ClumpTemplate &shape, double tolerance = 1e-3);
+  ClumpBody make_clump_body(const ClumpShape &shape, double tolerance = 1e-3);
 
-  /** @p shape scaled about its centroid by @p factor (> 0): lengths ×f, volume ×f³, moments ×f⁵. */
+  /** @p shape scaled about its centroid by @p factor (> 0): lengths ×f, volumes ×f³, moments ×f⁵. */
   ClumpBody scaled(const ClumpBody &shape, double factor);
 } // namespace interlock::dem
 

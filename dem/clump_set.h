@@ -73,18 +73,41 @@ namespace interlock::dem
   {
     Vec3       lb = RotationMatrix(q).apply_transpose(l);
     Quaternion p  = q;
+    // The turns depend on each other; three independent divisions up front keep them out of
+    // that chain.
+    const Vec3 half_rate{0.5 / inertia.x, 0.5 / inertia.y, 0.5 / inertia.z};
     // Rotate the body by angle φ = τ L_k / I_k about its axis k: q ← q (cos φ/2, sin φ/2 e_k),
-    // and the body-frame components of the fixed vector L by −φ.
+    // and the body-frame components of the fixed vector L by −φ. One sine and cosine of φ/2
+    // serve both (cos φ = c² − s², sin φ = 2 s c); for the small angles of a time step a
+    // Taylor polynomial gives them to round-off (the first omitted terms, x⁹/9! and x¹⁰/10!,
+    // are below 1e-17 relative for x < 0.05) at a fraction of the cost of libm.
     auto turn = [&](const int k, const double tau) {
-      const double phi = tau * lb[k] / inertia[k];
-      const double c = std::cos(phi), s = std::sin(phi);
+      const double x = tau * half_rate[k] * lb[k];
+      double       s, c;
+      if (std::abs(x) < 0.05)
+      {
+        const double x2 = x * x;
+        s = x * (1. - x2 / 6. * (1. - x2 / 20. * (1. - x2 / 42. * (1. - x2 / 72.))));
+        c = 1. - x2 / 2. * (1. - x2 / 12. * (1. - x2 / 30. * (1. - x2 / 56.)));
+      }
+      else
+      {
+        s = std::sin(x);
+        c = std::cos(x);
+      }
+      const double cos_phi = c * c - s * s, sin_phi = 2. * s * c;
       const int    a = (k + 1) % 3, b = (k + 2) % 3;
       const double la = lb[a], lb_b = lb[b];
-      lb[a]           = c * la + s * lb_b;
-      lb[b]           = -s * la + c * lb_b;
-      Vec3 axis;
-      axis[k] = 1.;
-      p       = p * Quaternion::from_axis_angle(axis, phi);
+      lb[a]           = cos_phi * la + sin_phi * lb_b;
+      lb[b]           = -sin_phi * la + cos_phi * lb_b;
+      // p ← p (c, s e_k), written out for each axis.
+      const Quaternion o = p;
+      if (k == 0)
+        p = {c * o.w - s * o.x, c * o.x + s * o.w, c * o.y + s * o.z, c * o.z - s * o.y};
+      else if (k == 1)
+        p = {c * o.w - s * o.y, c * o.x - s * o.z, c * o.y + s * o.w, c * o.z + s * o.x};
+      else
+        p = {c * o.w - s * o.z, c * o.x + s * o.y, c * o.y - s * o.x, c * o.z + s * o.w};
     };
     turn(2, 0.5 * dt);
     turn(1, 0.5 * dt);

@@ -66,14 +66,7 @@ namespace interlock::dem
       settings_.skin     = 0.5 * r_min;
     }
 
-    estimate_critical_time_step();
-    AssertThrow(settings_.time_step <= settings_.time_step_safety * critical_step_,
-                ExcMessage("Simulation/Time step = " + fmt(settings_.time_step) +
-                           " s exceeds Simulation/Time step safety (" +
-                           fmt(settings_.time_step_safety) + ") x the critical step " +
-                           fmt(critical_step_) + " s (" + critical_origin_ +
-                           "). Set Time step <= " +
-                           fmt(settings_.time_step_safety * critical_step_) + " s."));
+    check_time_step();
 
     rebuild_neighbor_lists();
     check_initial_state();
@@ -83,6 +76,18 @@ namespace interlock::dem
       compute_forces(contacts_.hertz_sphere, contacts_.hertz_wall, Kick::none);
     is_set_up_      = true;
     initial_energy_ = energies().total();
+  }
+
+  void Simulation::check_time_step()
+  {
+    estimate_critical_time_step();
+    AssertThrow(settings_.time_step <= settings_.time_step_safety * critical_step_,
+                ExcMessage("Simulation/Time step = " + fmt(settings_.time_step) +
+                           " s exceeds Simulation/Time step safety (" +
+                           fmt(settings_.time_step_safety) + ") x the critical step " +
+                           fmt(critical_step_) + " s (" + critical_origin_ +
+                           "). Set Time step <= " +
+                           fmt(settings_.time_step_safety * critical_step_) + " s."));
   }
 
   void Simulation::estimate_critical_time_step()
@@ -178,10 +183,20 @@ namespace interlock::dem
     critical_origin_ = origin.str();
   }
 
+  void Simulation::set_contact_model(const ContactModel &model)
+  {
+    AssertThrow(model.kind == contacts_.kind && model.n_materials == contacts_.n_materials,
+                ExcMessage("A contact model can be replaced only by one of the same law (" + contacts_.name() +
+                           ") and number of materials."));
+    contacts_ = model;
+    if (is_set_up_)
+      check_time_step();
+  }
+
   std::uint32_t Simulation::add_clump_body(const ClumpBody &shape)
   {
     AssertThrow(!shape.member_offset.empty() && shape.member_offset.size() == shape.member_radius.size() &&
-                  shape.volume > 0. && shape.principal_moments.x > 0.,
+                  shape.volume > 0. && shape.solid_volume > 0. && shape.principal_moments.x > 0.,
                 ExcMessage("Clump shape '" + shape.name +
                            "' has no members or no volume: build it with make_clump_body()."));
     shapes_.push_back(shape);
@@ -201,9 +216,9 @@ namespace interlock::dem
                 ExcMessage("A clump density must be > 0 kg/m^3, got " + fmt(density) + "."));
     const ClumpBody  &shape = shapes_[shape_index];
     const std::size_t  c     = clumps_.size();
-    const double       mass  = density * shape.volume;
+    const double       mass  = density * shape.solid_volume;
     const Quaternion   q     = orientation.normalized();
-    const Vec3         I     = density * shape.principal_moments;
+    const Vec3         I     = (density * shape.solid_volume / shape.volume) * shape.principal_moments;
     clumps_.global_id.push_back(first_sphere_id);
     clumps_.shape.push_back(shape_index);
     clumps_.mass.push_back(mass);
@@ -251,8 +266,10 @@ namespace interlock::dem
   double Simulation::place_members(const std::size_t c, const bool move)
   {
     const RotationMatrix r(clumps_.orientation[c]);
-    const Vec3           X = clumps_.position[c];
-    const Vec3           omega = clumps_.angular_velocity(c);
+    const Vec3           X  = clumps_.position[c];
+    const Vec3          &I  = clumps_.principal_inertia[c];
+    const Vec3           lb = r.apply_transpose(clumps_.angular_momentum[c]);
+    const Vec3           omega = r.apply({lb.x / I.x, lb.y / I.y, lb.z / I.z});
     double               max_sq = 0.;
     for (std::uint32_t m = clumps_.member_offset[c]; m < clumps_.member_offset[c + 1]; ++m)
     {
@@ -277,7 +294,7 @@ namespace interlock::dem
     const long   n     = static_cast<long>(clumps_.size());
     double       local = 0., max_move = 0.;
     long         bad   = -1;
-#pragma omp parallel for schedule(static) reduction(+ : local) reduction(max : max_move, bad)
+#pragma omp parallel for schedule(static) reduction(+ : local) reduction(max : max_move, bad) if (n > settings_.min_spheres_for_threads / 8)
     for (long c = 0; c < n; ++c)
     {
       // Member forces and torques reduced to the body, in member order (deterministic).
@@ -556,7 +573,7 @@ namespace interlock::dem
 
     // Pass 1, per owner sphere: the forces of its pairs (rows are contiguous), stored per pair.
     // No write conflicts, and no per-sphere sums: pass 2 reads each pair from both sides.
-#pragma omp parallel for schedule(static) reduction(+ : friction, viscous)
+#pragma omp parallel for schedule(static) reduction(+ : friction, viscous) if (n_spheres > settings_.min_spheres_for_threads)
     for (long i = 0; i < n_spheres; ++i)
     {
       const Vec3   xi_pos = x[i];
@@ -603,7 +620,7 @@ namespace interlock::dem
     long         bad          = -1;
     double       max_speed_sq = 0.;
 #pragma omp parallel for schedule(static) reduction(+ : friction, viscous, local) \
-  reduction(max : bad, max_speed_sq)
+  reduction(max : bad, max_speed_sq) if (n_spheres > settings_.min_spheres_for_threads)
     for (long i = 0; i < n_spheres; ++i)
     {
       Vec3 f = spheres_.mass[i] * g;
@@ -745,7 +762,7 @@ namespace interlock::dem
     const long   n_spheres = static_cast<long>(spheres_.size());
 
     // First half kick and drift of the first step; later ones are fused into the force pass.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n_spheres > settings_.min_spheres_for_threads)
     for (long i = 0; i < n_spheres; ++i)
       if (spheres_.motion[i] == SphereSet::Motion::free)
       {
@@ -801,7 +818,7 @@ namespace interlock::dem
   {
     const long n       = static_cast<long>(spheres_.size());
     double     max_sq  = 0.;
-#pragma omp parallel for schedule(static) reduction(max : max_sq)
+#pragma omp parallel for schedule(static) reduction(max : max_sq) if (n > settings_.min_spheres_for_threads)
     for (long i = 0; i < n; ++i)
       max_sq = std::max(max_sq, norm_square(spheres_.position[i] - spheres_.position_at_rebuild[i]));
     return std::sqrt(max_sq);

@@ -24,6 +24,12 @@ namespace interlock::dem
     double local_damping    = 0.;   ///< PFC local damping α in [0, 1)
     double max_initial_overlap = 0.05; ///< largest δ/r_min accepted at setup
     bool   sort_for_locality   = true;
+    /**
+     * Below this many spheres the passes run on one thread: forking and joining threads
+     * (microseconds a step, far more on a busy machine) would cost more than the work. The
+     * trajectory does not depend on it (see Simulation).
+     */
+    long min_spheres_for_threads = 2000;
   };
 
   /**
@@ -83,6 +89,12 @@ namespace interlock::dem
     const ContactModel &contact_model() const { return contacts_; }
     const SimulationSettings &settings() const { return settings_; }
 
+    /**
+     * Replace the contact parameters by @p model (same law and number of materials), e.g. to
+     * restore the friction after a deposition with reduced friction. Contact history is kept.
+     */
+    void set_contact_model(const ContactModel &model);
+
     /** Register a clump shape (body frame, see make_clump_body()); returns its index. */
     std::uint32_t add_clump_body(const ClumpBody &shape);
 
@@ -130,8 +142,27 @@ namespace interlock::dem
      */
     void rebuild_now() { rebuild_neighbor_lists(); }
 
+    /** See SimulationSettings::min_spheres_for_threads (tests of thread independence set 0). */
+    void set_min_spheres_for_threads(const long n) { settings_.min_spheres_for_threads = n; }
+
     /** Re-sort spheres by cell at each rebuild (default) or keep their order. */
     void set_sort_for_locality(const bool sort) { settings_.sort_for_locality = sort; }
+
+    /**
+     * Write the complete state — spheres, clumps and their shapes, walls, contact lists with
+     * their history, time and energy counters — to the HDF5 file @p path. Continuing from
+     * load_state() of it gives the same trajectory as not stopping, bitwise on the same number
+     * of threads. Throws naming the file if it cannot be written.
+     */
+    void save_state(const std::string &path) const;
+
+    /**
+     * Replace the state by the one saved in @p path, instead of setup(). The contact model and
+     * settings are this object's (so a saved specimen can continue with other contact
+     * parameters); the time step is checked against the critical step as in setup(). Throws
+     * naming the file and the missing or malformed dataset.
+     */
+    void load_state(const std::string &path);
 
     /** Bytes held by sphere arrays and contact lists. */
     std::size_t memory_consumption() const;
@@ -166,6 +197,8 @@ namespace interlock::dem
     /** Largest sphere displacement since the last rebuild (m). */
     double max_displacement() const;
     void estimate_critical_time_step();
+    /** Estimate the critical step and refuse a time step above safety × critical. */
+    void check_time_step();
     void check_initial_state();
 
     ContactModel       contacts_;

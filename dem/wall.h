@@ -64,6 +64,23 @@ namespace interlock::dem
     Vec3        displacement;    ///< accumulated translation since the start (m)
     double      work_on_spheres = 0.; ///< ∫ −F·v dt: work the moving wall did on the spheres (J)
 
+    /** Everything that defines the wall's geometry, bit for bit (for saved states). */
+    struct Geometry
+    {
+      Shape               shape;
+      std::array<Vec3, 4> vertices;
+      Vec3                normal, e1_scaled, e2_scaled;
+      bool                orthogonal;
+    };
+    Geometry geometry() const { return {shape_, vertices_, normal_, e1_scaled_, e2_scaled_, orthogonal_}; }
+    static Wall from_geometry(const Geometry &g, const std::string &name)
+    {
+      Wall w;
+      w.name = name, w.shape_ = g.shape, w.vertices_ = g.vertices, w.normal_ = g.normal;
+      w.e1_scaled_ = g.e1_scaled, w.e2_scaled_ = g.e2_scaled, w.orthogonal_ = g.orthogonal;
+      return w;
+    }
+
   private:
     Vec3 closest_point_general(const Vec3 &p) const;
 

@@ -16,12 +16,12 @@ using namespace interlock::dem::testing;
 
 namespace
 {
-  ClumpTemplate two_spheres(const double r, const double d)
+  ClumpShape two_spheres(const double r, const double d)
   {
-    ClumpTemplate t;
+    ClumpShape t;
     t.name   = "pair";
-    t.centre = {{0., 0., -0.5 * d}, {0., 0., 0.5 * d}};
-    t.radius = {r, r};
+    t.centres = {{0., 0., -0.5 * d}, {0., 0., 0.5 * d}};
+    t.radii = {r, r};
     return t;
   }
 
@@ -59,12 +59,12 @@ namespace
   }
 
   /** A free body of three unequal spheres: three distinct principal moments. */
-  ClumpTemplate asymmetric()
+  ClumpShape asymmetric()
   {
-    ClumpTemplate t;
+    ClumpShape t;
     t.name   = "asymmetric";
-    t.centre = {{0., 0., 0.}, {0.012, 0., 0.}, {0.003, 0.007, 0.002}};
-    t.radius = {0.006, 0.004, 0.003};
+    t.centres = {{0., 0., 0.}, {0.012, 0., 0.}, {0.003, 0.007, 0.002}};
+    t.radii = {0.006, 0.004, 0.003};
     return t;
   }
 
@@ -80,10 +80,10 @@ namespace
 // true error must lie within it (and within 0.1 %).
 TEST(Clump, SingleSphereMassProperties)
 {
-  ClumpTemplate t;
+  ClumpShape t;
   t.name   = "one";
-  t.centre = {{0.01, -0.02, 0.03}};
-  t.radius = {0.005};
+  t.centres = {{0.01, -0.02, 0.03}};
+  t.radii = {0.005};
   const ClumpBody s = make_clump_body(t);
   const double     V = 4. / 3. * M_PI * std::pow(0.005, 3), I = 0.4 * V * 0.005 * 0.005;
   std::printf("single sphere: volume error %.2e, inertia error %.2e (estimate %.1e, %u columns)\n",
@@ -126,14 +126,14 @@ TEST(Clump, DumbbellAndLensAgainstClosedForms)
 // tightened, and each result lies within the error the previous one reported.
 TEST(Clump, CubeInertiaConvergesWithResolution)
 {
-  ClumpTemplate t;
+  ClumpShape t;
   t.name = "cube";
   for (int i = -1; i <= 1; ++i)
     for (int j = -1; j <= 1; ++j)
       for (int k = -1; k <= 1; ++k)
       {
-        t.centre.push_back({0.003 * i, 0.003 * j, 0.003 * k});
-        t.radius.push_back(0.0025);
+        t.centres.push_back({0.003 * i, 0.003 * j, 0.003 * k});
+        t.radii.push_back(0.0025);
       }
   const UnionMassProperties fine = union_mass_properties(t, 1e-5);
   double                    last = 1.;
@@ -230,6 +230,7 @@ TEST(Clump, SingleSphereClumpMovesLikeASphere)
   one.member_offset     = {{}};
   one.member_radius     = {R};
   one.volume            = 4. / 3. * M_PI * R * R * R;
+  one.solid_volume      = one.volume;
   one.principal_moments = 0.4 * one.volume * R * R * Vec3{1., 1., 1.};
   auto model = ContactModel::linear(linear_spring(1e5, 5e4, 0.4, 0.6), linear_spring(1e5, 5e4, 0.4, 0.6));
   auto run   = [&](const bool as_clump) {
@@ -261,10 +262,10 @@ TEST(Clump, MemberContactsKeepTheirOwnHistory)
   const double r = 0.004;
   auto model = ContactModel::linear(linear_spring(1e5, 1e5, 0.8), linear_spring(1e5, 1e5, 0.8));
   Simulation sim(model, settings(2e-6));
-  ClumpTemplate flat;
+  ClumpShape flat;
   flat.name   = "flat pair";
-  flat.centre = {{-r, 0., 0.}, {r, 0., 0.}}; // members touch: within each other's skin
-  flat.radius = {r, r};
+  flat.centres = {{-r, 0., 0.}, {r, 0., 0.}}; // members touch: within each other's skin
+  flat.radii = {r, r};
   const auto shape = sim.add_clump_body(make_clump_body(flat));
   // Lower: along x at z = 0. Upper: also along x, touching both members, spinning about z.
   const double h = 2. * r - 1e-5;
@@ -298,11 +299,11 @@ TEST(Clump, MemberContactsKeepTheirOwnHistory)
 TEST(Clump, RestingOnAPlaneIsStable)
 {
   const double r = 0.003;
-  ClumpTemplate tet;
+  ClumpShape tet;
   tet.name = "tetrahedron";
   const double a = 0.6 * r;
-  tet.centre = {{a, a, a}, {a, -a, -a}, {-a, a, -a}, {-a, -a, a}};
-  tet.radius = {r, r, r, r};
+  tet.centres = {{a, a, a}, {a, -a, -a}, {-a, a, -a}, {-a, -a, a}};
+  tet.radii = {r, r, r, r};
   auto model = ContactModel::linear(linear_spring(2e5, 1e5, 0.5, 0.3), linear_spring(2e5, 1e5, 0.5, 0.3));
   SimulationSettings s = settings(2e-6, {0., 0., -9.81});
   s.local_damping      = 0.3;
@@ -332,6 +333,7 @@ TEST(Clump, HeapThreadIndependentAndBalanced)
     set_threads(threads);
     auto model = ContactModel::linear(linear_spring(1e5, 5e4, 0.5, 0.5), linear_spring(1e5, 5e4, 0.5, 0.5));
     Simulation sim(model, settings(5e-6, {0., 0., -9.81}));
+    sim.set_min_spheres_for_threads(0); // threads however small the system
     for (const Wall &w : box_walls({-0.045, -0.045, 0.}, {0.045, 0.045, 0.3}))
       sim.walls().push_back(w);
     const auto shape = sim.add_clump_body(make_clump_body(asymmetric()));
@@ -367,7 +369,7 @@ TEST(Clump, HeapThreadIndependentAndBalanced)
 // Errors a user can cause: a template without members, a non-positive density.
 TEST(Clump, BadInputIsRefused)
 {
-  ClumpTemplate empty;
+  ClumpShape empty;
   empty.name = "nothing";
   try
   {

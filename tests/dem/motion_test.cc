@@ -141,6 +141,7 @@ TEST(Parallel, BitwiseIdenticalAcrossThreadCounts)
   auto run = [](const int threads) {
     set_threads(threads);
     auto sim = build_granular_box(pour_parameters(), "");
+    sim->set_min_spheres_for_threads(0); // threads however small the system
     sim->setup();
     sim->run_steps(20000);
     std::vector<std::pair<std::uint64_t, Vec3>> state;

@@ -1,0 +1,295 @@
+#include <dem/specimen.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numeric>
+#include <random>
+#include <set>
+#include <sstream>
+
+namespace interlock::dem
+{
+  using dealii::ExcMessage;
+
+  namespace
+  {
+    std::string fmt(const double x, const char *format = "%.3g")
+    {
+      char buffer[48];
+      std::snprintf(buffer, sizeof(buffer), format, x);
+      return buffer;
+    }
+
+    ContactModel with_friction(ContactModel model, const double mu)
+    {
+      for (LinearSpring &l : model.linear_sphere)
+        l.friction = mu;
+      for (HertzMindlin &h : model.hertz_sphere)
+        h.friction = mu;
+      return model;
+    }
+
+    /** Bounding spheres placed so far, hashed in cells of the largest diameter. */
+    class PlacementGrid
+    {
+    public:
+      PlacementGrid(const Vec3 &lo, const Vec3 &hi, const double cell)
+        : lo_(lo)
+        , h_(cell)
+      {
+        for (int k = 0; k < 3; ++k)
+          n_[k] = std::max(1, static_cast<int>((hi[k] - lo[k]) / cell) + 1);
+        cells_.resize(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]);
+      }
+
+      bool fits(const Vec3 &x, const double r) const
+      {
+        int c[3];
+        cell_of(x, c);
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx)
+            {
+              const int a = c[0] + dx, b = c[1] + dy, d = c[2] + dz;
+              if (a < 0 || b < 0 || d < 0 || a >= n_[0] || b >= n_[1] || d >= n_[2])
+                continue;
+              for (const std::size_t k : cells_[index(a, b, d)])
+              {
+                const double cut = r + radius_[k];
+                if (norm_square(centre_[k] - x) < cut * cut)
+                  return false;
+              }
+            }
+        return true;
+      }
+
+      void add(const Vec3 &x, const double r)
+      {
+        int c[3];
+        cell_of(x, c);
+        cells_[index(c[0], c[1], c[2])].push_back(centre_.size());
+        centre_.push_back(x);
+        radius_.push_back(r);
+      }
+
+    private:
+      void cell_of(const Vec3 &x, int c[3]) const
+      {
+        for (int k = 0; k < 3; ++k)
+          c[k] = std::clamp(static_cast<int>((x[k] - lo_[k]) / h_), 0, n_[k] - 1);
+      }
+      std::size_t index(const int a, const int b, const int d) const
+      {
+        return (static_cast<std::size_t>(d) * n_[1] + b) * n_[0] + a;
+      }
+
+      Vec3                                  lo_;
+      double                                h_;
+      int                                   n_[3];
+      std::vector<std::vector<std::size_t>> cells_;
+      std::vector<Vec3>                     centre_;
+      std::vector<double>                   radius_;
+    };
+
+    double kinetic_energy(const Simulation &sim)
+    {
+      double e = 0.;
+      const ClumpSet &c = sim.clumps();
+      for (std::size_t k = 0; k < c.size(); ++k)
+        e += 0.5 * c.mass[k] * norm_square(c.velocity[k]) + c.rotational_energy(k);
+      return e;
+    }
+  } // namespace
+
+  Quaternion uniform_rotation(const double u1, const double u2, const double u3)
+  {
+    const double a = std::sqrt(1. - u1), b = std::sqrt(u1);
+    return Quaternion{a * std::sin(2. * M_PI * u2), a * std::cos(2. * M_PI * u2), b * std::sin(2. * M_PI * u3),
+                      b * std::cos(2. * M_PI * u3)}
+      .normalized();
+  }
+
+  double platen_porosity(const Simulation &simulation, const Vec3 &box_lo, const Vec3 &box_hi)
+  {
+    const double z_top  = simulation.walls()[5].vertex(0).z;
+    const double volume = (box_hi.x - box_lo.x) * (box_hi.y - box_lo.y) * (z_top - box_lo.z);
+    double       solid  = 0.;
+    const ClumpSet &c = simulation.clumps();
+    for (std::size_t k = 0; k < c.size(); ++k)
+      solid += simulation.clump_bodies()[c.shape[k]].solid_volume;
+    const SphereSet &s = simulation.spheres();
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (s.clump[i] == SphereSet::no_clump)
+        solid += 4. / 3. * M_PI * std::pow(s.radius[i], 3);
+    return 1. - solid / volume;
+  }
+
+  double body_coordination_number(const Simulation &simulation)
+  {
+    const SphereSet &s = simulation.spheres();
+    std::set<std::pair<std::uint64_t, std::uint64_t>> touching;
+    for (const ContactRecord &c : simulation.contacts())
+      if (!c.is_wall)
+        touching.insert(std::minmax(s.body[c.sphere], s.body[c.other]));
+    std::set<std::uint64_t> bodies(s.body.begin(), s.body.end());
+    return bodies.empty() ? 0. : 2. * touching.size() / bodies.size();
+  }
+
+  std::string SpecimenReport::summary() const
+  {
+    std::ostringstream out;
+    out << n_grains << " grains (" << n_spheres << " spheres), height " << fmt(1e3 * height, "%.1f")
+        << " mm\n"
+        << "porosity " << fmt(porosity, "%.4f") << ", dry unit weight " << fmt(1e-3 * dry_unit_weight, "%.2f")
+        << " kN/m^3, coordination number " << fmt(coordination_number, "%.2f") << "\n"
+        << "platen stress " << fmt(1e-3 * platen_stress, "%.2f") << " kPa; simulated " << fmt(deposition_time)
+        << " s deposition, " << fmt(compaction_time) << " s compaction, " << fmt(total_time) << " s in all\n";
+    return out.str();
+  }
+
+  std::unique_ptr<Simulation> prepare_specimen(const SpecimenParameters &p, const ContactModel &model,
+                                               const SimulationSettings &settings, SpecimenReport &report,
+                                               const std::function<void(const std::string &)> &progress)
+  {
+    const Vec3 size = p.box_hi - p.box_lo;
+    AssertThrow(size.x > 0. && size.y > 0. && size.z > 0.,
+                ExcMessage("Specimen/Box: the upper corner must lie above the lower one in x, y and z."));
+    AssertThrow(!p.shapes.empty(), ExcMessage("Specimen: no grain shapes given (Specimen/Templates)."));
+    AssertThrow(!p.diameters.empty(), ExcMessage("Specimen: no grains to place (check the grading and the box)."));
+    AssertThrow(p.density > 0., ExcMessage("Specimen/Density must be > 0 kg/m^3, got " + fmt(p.density) + "."));
+    AssertThrow(p.target_porosity >= 0. && p.target_porosity < 1.,
+                ExcMessage("Specimen/Target porosity must lie in [0, 1), got " + fmt(p.target_porosity) + "."));
+    AssertThrow(p.deposition_friction >= 0.,
+                ExcMessage("Specimen/Deposition friction must be >= 0, got " + fmt(p.deposition_friction) + "."));
+    const double gen_height = p.generation_height > 0. ? p.generation_height : 2. * size.z;
+    const Vec3   gen_hi{p.box_hi.x, p.box_hi.y, p.box_lo.z + gen_height};
+    const double g          = norm(settings.gravity);
+    AssertThrow(g > 0., ExcMessage("Specimen preparation needs gravity (Simulation/Gravity)."));
+
+    auto sim = std::make_unique<Simulation>(with_friction(model, p.deposition_friction), settings);
+    for (const Wall &w : box_walls(p.box_lo, gen_hi))
+      sim->walls().push_back(w);
+
+    // (1) Random sequential addition, largest grains first.
+    std::mt19937_64                        rng(p.seed);
+    std::uniform_real_distribution<double> u(0., 1.);
+    std::vector<std::size_t>               order(p.diameters.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return p.diameters[a] > p.diameters[b]; });
+    double max_bound = 0.;
+    for (const ClumpBody &s : p.shapes)
+      max_bound = std::max(max_bound, s.bounding_radius() / s.equivalent_diameter());
+    const double  d_max = p.diameters[order.front()];
+    PlacementGrid grid(p.box_lo, gen_hi, 2. * max_bound * d_max);
+    std::uint64_t next_id = 0;
+    double        mass = 0.;
+    for (std::size_t k = 0; k < order.size(); ++k)
+    {
+      const double d = p.diameters[order[k]];
+      AssertThrow(d > 0. && std::isfinite(d), ExcMessage("Specimen: grain diameters must be > 0 m."));
+      const std::size_t shape_index = std::min<std::size_t>(p.shapes.size() - 1, static_cast<std::size_t>(u(rng) * p.shapes.size()));
+      const ClumpBody   shape = scaled(p.shapes[shape_index], d / p.shapes[shape_index].equivalent_diameter());
+      const double      R     = shape.bounding_radius();
+      bool              placed = false;
+      for (int attempt = 0; attempt < 2000 && !placed; ++attempt)
+      {
+        Vec3 x;
+        for (int c = 0; c < 3; ++c)
+          x[c] = p.box_lo[c] + R + u(rng) * (gen_hi[c] - p.box_lo[c] - 2. * R);
+        const Quaternion q = uniform_rotation(u(rng), u(rng), u(rng));
+        if (gen_hi.x - p.box_lo.x < 2. * R || gen_hi.y - p.box_lo.y < 2. * R || !grid.fits(x, R))
+          continue;
+        grid.add(x, R);
+        sim->add_clump(sim->add_clump_body(shape), p.density, x, q, next_id);
+        next_id += shape.member_offset.size();
+        mass += p.density * shape.solid_volume;
+        placed = true;
+      }
+      AssertThrow(placed, ExcMessage("Specimen: grain " + std::to_string(k + 1) + " of " +
+                                     std::to_string(order.size()) + " (d = " + fmt(1e3 * d) +
+                                     " mm) does not fit into the generation region without overlap. "
+                                     "Raise Specimen/Generation height or place fewer grains."));
+    }
+    report.n_grains  = sim->clumps().size();
+    report.n_spheres = sim->spheres().size();
+    if (progress)
+      progress("specimen: " + std::to_string(report.n_grains) + " grains (" + std::to_string(report.n_spheres) +
+               " spheres) generated, " + fmt(mass) + " kg");
+    sim->setup();
+
+    const double dt         = settings.time_step;
+    const double d_mean     = std::accumulate(p.diameters.begin(), p.diameters.end(), 0.) / p.diameters.size();
+    const double e_rest     = p.rest_criterion * mass * g * d_mean;
+    const auto   check_time = [&](const char *phase) {
+      AssertThrow(sim->time() <= p.max_time,
+                  ExcMessage("Specimen: " + std::string(phase) + " did not finish within Specimen/Maximum time = " +
+                             fmt(p.max_time) + " s of simulated time (kinetic energy " + fmt(kinetic_energy(*sim)) +
+                             " J, at rest below " + fmt(e_rest) + " J). Raise it, or raise the local damping."));
+    };
+    const std::uint64_t block = std::max<std::uint64_t>(100, static_cast<std::uint64_t>(0.002 / dt));
+
+    // (2) Deposition until at rest (after the grains have had time to fall).
+    const double fall_time = std::sqrt(2. * gen_height / g);
+    while (sim->time() < fall_time || kinetic_energy(*sim) > e_rest)
+    {
+      sim->run_steps(block);
+      check_time("deposition");
+    }
+    report.deposition_time = sim->time();
+    if (progress)
+      progress("specimen: deposited at t = " + fmt(sim->time()) + " s, grains at rest");
+
+    // (3) Lower the platen until the target porosity (or first contact).
+    Wall        &platen = sim->walls()[5];
+    const double area   = size.x * size.y;
+    auto         stress = [&]() { return std::abs(sim->walls()[5].force.z) / area; };
+    const double contact_stress = 0.01 * mass * g / area; // 1 % of the grains' weight
+    // Jump the platen down to just above the highest grain: no need to simulate the descent.
+    double z_top = p.box_lo.z;
+    for (std::size_t i = 0; i < sim->spheres().size(); ++i)
+      z_top = std::max(z_top, sim->spheres().position[i].z + sim->spheres().radius[i]);
+    platen.translate({0., 0., z_top + 1e-3 * d_mean - platen.vertex(0).z});
+    sim->rebuild_now();
+    platen.velocity = {0., 0., -p.platen_speed};
+    const double t0 = sim->time();
+    const std::uint64_t fine = std::max<std::uint64_t>(10, static_cast<std::uint64_t>(2e-4 / dt));
+    for (;;)
+    {
+      sim->run_steps(fine);
+      check_time("compaction");
+      const double n = platen_porosity(*sim, p.box_lo, p.box_hi);
+      if (p.target_porosity > 0. ? n <= p.target_porosity : stress() >= contact_stress)
+        break;
+      AssertThrow(stress() <= p.max_platen_stress,
+                  ExcMessage("Specimen/Target porosity = " + fmt(p.target_porosity) +
+                             " is unreachable: the platen stress reached Specimen/Maximum platen stress = " +
+                             fmt(1e-3 * p.max_platen_stress) + " kPa at porosity " + fmt(n, "%.4f") +
+                             ". Lower Specimen/Deposition friction, raise the maximum platen stress, or "
+                             "aim for a looser specimen."));
+    }
+    platen.velocity        = {};
+    report.compaction_time = sim->time() - t0;
+
+    // (4) Final friction, settle under the held platen.
+    sim->set_contact_model(model);
+    const double t1 = sim->time();
+    while (sim->time() - t1 < 0.02 || kinetic_energy(*sim) > e_rest)
+    {
+      sim->run_steps(block);
+      check_time("settling after compaction");
+    }
+    report.total_time          = sim->time();
+    report.height              = sim->walls()[5].vertex(0).z - p.box_lo.z;
+    report.porosity            = platen_porosity(*sim, p.box_lo, p.box_hi);
+    report.dry_unit_weight     = (1. - report.porosity) * p.density * g;
+    report.coordination_number = body_coordination_number(*sim);
+    report.platen_stress       = stress();
+    if (progress)
+      progress("specimen: ready\n" + report.summary());
+    return sim;
+  }
+} // namespace interlock::dem

@@ -1,0 +1,79 @@
+#ifndef interlock_dem_specimen_h
+#define interlock_dem_specimen_h
+
+#include <dem/clump.h>
+#include <dem/simulation.h>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace interlock::dem
+{
+  /**
+   * What a specimen is made of and how it is prepared (SI units). See prepare_specimen().
+   */
+  struct SpecimenParameters
+  {
+    Vec3 box_lo, box_hi;            ///< the container (m); the top face is the compaction platen
+    double generation_height = 0.;  ///< grains are generated in [lo.z, lo.z + this] (m); 0: 2 × box height
+    std::vector<ClumpBody> shapes;  ///< grain shapes (any size: each grain is scaled to its diameter)
+    std::vector<double> diameters;  ///< equivalent-sphere diameter of each grain (m), e.g. from a grading
+    double density = 2100.;         ///< grain density ρ_s (kg/m³); the seed study's value
+    double deposition_friction = 0.1; ///< grain–grain friction while depositing and compacting
+    /** Target porosity n; 0: as deposited (the platen is only brought into contact). */
+    double target_porosity = 0.;
+    double max_platen_stress = 50e3; ///< Pa: give up compaction beyond this
+    double platen_speed = 0.05;      ///< m/s while lowering
+    double rest_criterion = 1e-6;    ///< at rest when E_kin < this × N m̄ g d̄
+    double max_time = 10.;           ///< s of simulated time for the whole preparation
+    std::uint32_t seed = 1;          ///< positions, orientations and shape choice
+  };
+
+  /** What a preparation achieved. */
+  struct SpecimenReport
+  {
+    std::size_t n_grains = 0, n_spheres = 0;
+    double      porosity = 0.;           ///< 1 − V_solid / (A h), h from floor to platen
+    double      dry_unit_weight = 0.;    ///< (1 − n) ρ_s g (N/m³)
+    double      coordination_number = 0.; ///< grain–grain contacts per grain (2 N_c / N)
+    double      height = 0.;             ///< m, floor to platen
+    double      platen_stress = 0.;      ///< Pa, at the end
+    double      deposition_time = 0., compaction_time = 0., total_time = 0.; ///< s simulated
+    std::string summary() const;         ///< a few lines for people
+  };
+
+  /**
+   * Prepare a specimen of rigid clumps in a box: (1) random sequential addition of the grains,
+   * largest first, at uniformly random orientations (Shoemake 1992), without overlap of their
+   * bounding spheres, in the generation region; (2) deposition under gravity with reduced
+   * grain–grain friction (denser packings for lower friction, the usual PFC practice) until at
+   * rest; (3) the top platen is lowered at constant speed until the porosity measured from its
+   * height reaches the target (or, with no target, until it carries the grains' contact);
+   * (4) the friction of @p model is restored and the specimen settles under the held platen.
+   *
+   * @p model is the final contact model (its sphere–sphere friction is replaced by the
+   * deposition friction for steps 2–3); @p settings the time loop's. @p progress, if given,
+   * receives a line now and then.
+   *
+   * Throws, naming the parameter, if the grains do not fit the generation region, if the
+   * target is not reached below max_platen_stress ("unreachable", with the porosity reached),
+   * or if max_time runs out.
+   */
+  std::unique_ptr<Simulation> prepare_specimen(const SpecimenParameters &parameters, const ContactModel &model,
+                                               const SimulationSettings &settings, SpecimenReport &report,
+                                               const std::function<void(const std::string &)> &progress = {});
+
+  /** Porosity of the grains below the top wall (walls()[5] of box_walls()) in the box. */
+  double platen_porosity(const Simulation &simulation, const Vec3 &box_lo, const Vec3 &box_hi);
+
+  /** Grain–grain (body–body) contacts per grain, counting each touching pair of bodies once. */
+  double body_coordination_number(const Simulation &simulation);
+
+  /** A uniformly distributed random rotation from three uniform numbers in [0, 1) (Shoemake 1992). */
+  Quaternion uniform_rotation(double u1, double u2, double u3);
+} // namespace interlock::dem
+
+#endif

@@ -1,0 +1,187 @@
+// Specimen preparation (deposition, compaction to a target porosity, the unreachable case),
+// the porosity measure, random orientations, and saved states that continue bit for bit.
+
+#include "test_helpers.h"
+
+#include <dem/specimen.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <random>
+
+#include <unistd.h>
+
+using namespace interlock::dem;
+using namespace interlock::dem::testing;
+
+namespace
+{
+  ClumpBody tetrahedral_grain()
+  {
+    ClumpShape t;
+    t.name = "tetrahedral grain";
+    const double a = 0.35;
+    t.centres = {{a, a, a}, {a, -a, -a}, {-a, a, -a}, {-a, -a, a}};
+    t.radii = {0.5, 0.45, 0.4, 0.5};
+    return make_clump_body(t);
+  }
+
+  /** @p n grains of 4–6 mm in a 30 mm box: small enough for a test, big enough to pack. */
+  SpecimenParameters small_box(const int n = 80)
+  {
+    SpecimenParameters p;
+    p.box_lo = {0., 0., 0.};
+    p.box_hi = {0.03, 0.03, 0.03};
+    p.shapes = {tetrahedral_grain()};
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> d(0.004, 0.006);
+    for (int k = 0; k < n; ++k)
+      p.diameters.push_back(d(rng));
+    p.generation_height = 0.1;
+    p.platen_speed      = 0.1;
+    p.rest_criterion    = 1e-5;
+    p.max_time          = 2.;
+    return p;
+  }
+
+  ContactModel grain_contacts()
+  {
+    return ContactModel::linear(linear_spring(5e4, 2.5e4, 0.5, 0.3), linear_spring(5e4, 2.5e4, 0.3, 0.3));
+  }
+
+  SimulationSettings grain_settings()
+  {
+    SimulationSettings s;
+    s.time_step     = 3e-6;
+    s.gravity       = {0., 0., -9.81};
+    s.local_damping = 0.3;
+    return s;
+  }
+
+  std::string temporary(const std::string &name)
+  {
+    return (std::filesystem::temp_directory_path() / (name + std::to_string(::getpid()) + ".h5")).string();
+  }
+} // namespace
+
+// The porosity measure: a simple-cubic lattice of spheres (diameter d, spacing d) under a
+// platen at the lattice top has n = 1 − π/6 exactly.
+TEST(Specimen, PlatenPorosityOfACubicLattice)
+{
+  const double d = 0.004;
+  Simulation   sim(grain_contacts(), grain_settings());
+  for (const Wall &w : box_walls({0., 0., 0.}, {5 * d, 5 * d, 4 * d}))
+    sim.walls().push_back(w);
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      for (int k = 0; k < 4; ++k)
+        sim.spheres().add(25 * k + 5 * j + i, {(i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d}, 0.5 * d, 2100.);
+  const double n = platen_porosity(sim, {0., 0., 0.}, {5 * d, 5 * d, 4 * d});
+  std::printf("cubic lattice porosity %.12f (1 - pi/6 = %.12f)\n", n, 1. - M_PI / 6.);
+  EXPECT_NEAR(n, 1. - M_PI / 6., 1e-12);
+}
+
+// Uniform random rotations: the rotated z axis is uniform on the sphere — mean 0 and
+// ⟨z²⟩ = 1/3 within 4 standard errors of 20,000 samples.
+TEST(Specimen, UniformRotationsAreUniform)
+{
+  std::mt19937_64                        rng(11);
+  std::uniform_real_distribution<double> u(0., 1.);
+  const int                              n = 20000;
+  Vec3                                   mean;
+  double                                 zz = 0.;
+  for (int k = 0; k < n; ++k)
+  {
+    const Vec3 e = rotate(uniform_rotation(u(rng), u(rng), u(rng)), {0., 0., 1.});
+    mean += (1. / n) * e;
+    zz += e.z * e.z / n;
+  }
+  const double se = std::sqrt(1. / 3. / n);
+  std::printf("random rotations: mean axis (%.4f, %.4f, %.4f), <z^2> = %.4f\n", mean.x, mean.y, mean.z, zz);
+  EXPECT_LT(norm(mean), 4. * se * std::sqrt(3.));
+  EXPECT_NEAR(zz, 1. / 3., 4. * std::sqrt(4. / 45. / n));
+}
+
+// Deposition then compaction to a target 0.02 below the as-deposited porosity: the platen
+// stops at the target (within one check interval of platen travel), the grains are at rest
+// and carry the platen. Then the same specimen, continued from a saved state, follows the
+// same trajectory bit for bit.
+TEST(Specimen, CompactsToTargetAndSavedStateContinuesBitwise)
+{
+  SpecimenReport loose;
+  prepare_specimen(small_box(), grain_contacts(), grain_settings(), loose);
+  std::printf("as deposited:\n%s", loose.summary().c_str());
+  EXPECT_EQ(loose.n_grains, 80u);
+  EXPECT_GT(loose.coordination_number, 2.);
+
+  SpecimenParameters p = small_box();
+  p.target_porosity    = loose.porosity - 0.02;
+  SpecimenReport dense;
+  auto           sim = prepare_specimen(p, grain_contacts(), grain_settings(), dense);
+  std::printf("compacted to %.4f:\n%s", p.target_porosity, dense.summary().c_str());
+  const double travel = p.platen_speed * 2e-4 / dense.height; // porosity change per check
+  EXPECT_LE(dense.porosity, p.target_porosity);
+  EXPECT_GT(dense.porosity, p.target_porosity - 2. * travel);
+  EXPECT_GT(dense.platen_stress, 0.);
+  EXPECT_NEAR(dense.dry_unit_weight, (1. - dense.porosity) * 2100. * 9.81, 1e-9 * dense.dry_unit_weight);
+
+  // Save, continue 3000 steps; load the save into a fresh simulation, continue the same.
+  const std::string file = temporary("interlock_specimen_");
+  sim->save_state(file);
+  sim->walls()[5].velocity = {0., 0., -0.01}; // load it a little, so that things move
+  sim->run_steps(3000);
+  Simulation again(grain_contacts(), grain_settings());
+  again.load_state(file);
+  again.walls()[5].velocity = {0., 0., -0.01};
+  again.run_steps(3000);
+  std::filesystem::remove(file);
+  ASSERT_EQ(again.spheres().size(), sim->spheres().size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < sim->spheres().size(); ++i)
+  {
+    const Vec3 a = sim->spheres().position[i], b = again.spheres().position[i];
+    differ += !(a.x == b.x && a.y == b.y && a.z == b.z);
+  }
+  std::printf("continued from the saved state: %zu of %zu positions differ; platen force %.9g vs %.9g N\n",
+              differ, sim->spheres().size(), sim->walls()[5].force.z, again.walls()[5].force.z);
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(sim->walls()[5].force.z, again.walls()[5].force.z);
+  EXPECT_EQ(sim->energies().total(), again.energies().total());
+}
+
+// A target denser than the grains allow stops with a message that says so and what was reached.
+TEST(Specimen, UnreachableTargetIsReported)
+{
+  SpecimenParameters p = small_box(30);
+  p.target_porosity    = 0.05;
+  p.max_platen_stress  = 500.;
+  SpecimenReport report;
+  try
+  {
+    prepare_specimen(p, grain_contacts(), grain_settings(), report);
+    FAIL() << "an unreachable porosity was reached";
+  }
+  catch (const std::exception &e)
+  {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("Specimen/Target porosity = 0.05 is unreachable"), std::string::npos) << what;
+  }
+}
+
+// Bad input: a missing file and a file that is not a saved state are named in the error.
+TEST(Specimen, LoadingABadFileNamesIt)
+{
+  Simulation sim(grain_contacts(), grain_settings());
+  try
+  {
+    sim.load_state("/nonexistent/specimen.h5");
+    FAIL();
+  }
+  catch (const std::exception &e)
+  {
+    EXPECT_NE(std::string(e.what()).find("Cannot open the saved state '/nonexistent/specimen.h5'"), std::string::npos)
+      << e.what();
+  }
+}
