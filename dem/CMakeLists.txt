@@ -15,6 +15,7 @@ add_library(interlock_dem STATIC
   checkpoint.cc
   clump.cc
   specimen.cc
+  specimen_scenario.cc
   wall.cc
 )
 target_include_directories(interlock_dem PUBLIC ${PROJECT_SOURCE_DIR})

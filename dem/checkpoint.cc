@@ -395,6 +395,7 @@ namespace interlock::dem
     f.read("shapes/body_to_template", frame);
     const std::vector<std::string> names = f.read_strings("shapes/name");
     shapes_.clear();
+    shape_bounding_radius_.clear();
     for (std::size_t k = 0; k + 1 < shape_offset.size(); ++k)
     {
       ClumpBody b;
@@ -408,6 +409,7 @@ namespace interlock::dem
       b.template_centroid = centroid.at(k);
       b.body_to_template  = frame.at(k);
       shapes_.push_back(b);
+      shape_bounding_radius_.push_back(b.bounding_radius());
     }
 
     std::vector<std::uint8_t> wall_shape, wall_orthogonal;

@@ -60,6 +60,56 @@ namespace interlock::dem
     }
   };
 
+  namespace internal
+  {
+    /**
+     * One exact rotation of a free body about its body axis K by φ = 2x, x = τ L_K / (2 I_K):
+     * q ← q (cos x, sin x e_K), and the body-frame components of the fixed vector L by −φ. One
+     * sine and cosine of x serve both (cos φ = c² − s², sin φ = 2 s c); for the small angles of
+     * a time step a Taylor polynomial gives them to round-off (the first omitted terms, x¹¹/11!
+     * and x¹⁰/10!, are below 1e-19 for x < 0.05) at a fraction of the cost of libm.
+     */
+    template <int K>
+    inline void body_axis_turn(Quaternion &p, Vec3 &lb, const double x)
+    {
+      double s, c;
+      if (std::abs(x) < 0.05)
+      {
+        const double x2 = x * x;
+        s = x * (1. - x2 / 6. * (1. - x2 / 20. * (1. - x2 / 42. * (1. - x2 / 72.))));
+        c = 1. - x2 / 2. * (1. - x2 / 12. * (1. - x2 / 30. * (1. - x2 / 56.)));
+      }
+      else
+      {
+        s = std::sin(x);
+        c = std::cos(x);
+      }
+      const double     cos_phi = c * c - s * s, sin_phi = 2. * s * c;
+      const Quaternion o       = p;
+      if constexpr (K == 0)
+      {
+        const double a = lb.y, b = lb.z;
+        lb.y = cos_phi * a + sin_phi * b;
+        lb.z = -sin_phi * a + cos_phi * b;
+        p    = {c * o.w - s * o.x, c * o.x + s * o.w, c * o.y + s * o.z, c * o.z - s * o.y};
+      }
+      else if constexpr (K == 1)
+      {
+        const double a = lb.z, b = lb.x;
+        lb.z = cos_phi * a + sin_phi * b;
+        lb.x = -sin_phi * a + cos_phi * b;
+        p    = {c * o.w - s * o.y, c * o.x - s * o.z, c * o.y + s * o.w, c * o.z + s * o.x};
+      }
+      else
+      {
+        const double a = lb.x, b = lb.y;
+        lb.x = cos_phi * a + sin_phi * b;
+        lb.y = -sin_phi * a + cos_phi * b;
+        p    = {c * o.w - s * o.z, c * o.x + s * o.y, c * o.y - s * o.x, c * o.z + s * o.w};
+      }
+    }
+  } // namespace internal
+
   /**
    * Torque-free rotation of a rigid body over @p dt: the NO_SQUISH splitting of Miller et al.
    * (2002, J. Chem. Phys. 116:8649, doi:10.1063/1.1473654) — exact rotations about the body
@@ -73,47 +123,13 @@ namespace interlock::dem
   {
     Vec3       lb = RotationMatrix(q).apply_transpose(l);
     Quaternion p  = q;
-    // The turns depend on each other; three independent divisions up front keep them out of
-    // that chain.
-    const Vec3 half_rate{0.5 / inertia.x, 0.5 / inertia.y, 0.5 / inertia.z};
-    // Rotate the body by angle φ = τ L_k / I_k about its axis k: q ← q (cos φ/2, sin φ/2 e_k),
-    // and the body-frame components of the fixed vector L by −φ. One sine and cosine of φ/2
-    // serve both (cos φ = c² − s², sin φ = 2 s c); for the small angles of a time step a
-    // Taylor polynomial gives them to round-off (the first omitted terms, x⁹/9! and x¹⁰/10!,
-    // are below 1e-17 relative for x < 0.05) at a fraction of the cost of libm.
-    auto turn = [&](const int k, const double tau) {
-      const double x = tau * half_rate[k] * lb[k];
-      double       s, c;
-      if (std::abs(x) < 0.05)
-      {
-        const double x2 = x * x;
-        s = x * (1. - x2 / 6. * (1. - x2 / 20. * (1. - x2 / 42. * (1. - x2 / 72.))));
-        c = 1. - x2 / 2. * (1. - x2 / 12. * (1. - x2 / 30. * (1. - x2 / 56.)));
-      }
-      else
-      {
-        s = std::sin(x);
-        c = std::cos(x);
-      }
-      const double cos_phi = c * c - s * s, sin_phi = 2. * s * c;
-      const int    a = (k + 1) % 3, b = (k + 2) % 3;
-      const double la = lb[a], lb_b = lb[b];
-      lb[a]           = cos_phi * la + sin_phi * lb_b;
-      lb[b]           = -sin_phi * la + cos_phi * lb_b;
-      // p ← p (c, s e_k), written out for each axis.
-      const Quaternion o = p;
-      if (k == 0)
-        p = {c * o.w - s * o.x, c * o.x + s * o.w, c * o.y + s * o.z, c * o.z - s * o.y};
-      else if (k == 1)
-        p = {c * o.w - s * o.y, c * o.x - s * o.z, c * o.y + s * o.w, c * o.z + s * o.x};
-      else
-        p = {c * o.w - s * o.z, c * o.x + s * o.y, c * o.y - s * o.x, c * o.z + s * o.w};
-    };
-    turn(2, 0.5 * dt);
-    turn(1, 0.5 * dt);
-    turn(0, dt);
-    turn(1, 0.5 * dt);
-    turn(2, 0.5 * dt);
+    // The turns depend on each other; the three divisions up front stay out of that chain.
+    const double h0 = 0.5 / inertia.x, h1 = 0.5 / inertia.y, h2 = 0.5 / inertia.z;
+    internal::body_axis_turn<2>(p, lb, 0.5 * dt * h2 * lb.z);
+    internal::body_axis_turn<1>(p, lb, 0.5 * dt * h1 * lb.y);
+    internal::body_axis_turn<0>(p, lb, dt * h0 * lb.x);
+    internal::body_axis_turn<1>(p, lb, 0.5 * dt * h1 * lb.y);
+    internal::body_axis_turn<2>(p, lb, 0.5 * dt * h2 * lb.z);
     return p.normalized();
   }
 } // namespace interlock::dem

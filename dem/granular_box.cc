@@ -43,25 +43,6 @@ namespace interlock::dem
 
   namespace
   {
-    ContactModel make_contact_model(const ContactParameters &c)
-    {
-      if (c.law == "linear")
-      {
-        auto spring = [](const ContactParameters::Pair &p) {
-          LinearSpring s;
-          s.normal_stiffness     = p.normal_stiffness;
-          s.tangential_stiffness = p.tangential_stiffness;
-          s.friction             = p.friction;
-          s.damping              = 2. * linear_damping_ratio(p.restitution);
-          return s;
-        };
-        return ContactModel::linear(spring(c.sphere), spring(c.wall));
-      }
-      return ContactModel::hertz_mindlin({c.sphere.young, c.sphere.poisson}, {c.wall.young, c.wall.poisson},
-                                         c.sphere.friction, c.wall.friction, c.sphere.restitution,
-                                         c.wall.restitution);
-    }
-
     std::vector<double> numbers(const std::string &text, const std::string &what)
     {
       std::istringstream  in(text);
@@ -135,6 +116,25 @@ namespace interlock::dem
       }
     }
   } // namespace
+
+  ContactModel make_contact_model(const ContactParameters &c)
+  {
+    if (c.law == "linear")
+    {
+      auto spring = [](const ContactParameters::Pair &p) {
+        LinearSpring s;
+        s.normal_stiffness     = p.normal_stiffness;
+        s.tangential_stiffness = p.tangential_stiffness;
+        s.friction             = p.friction;
+        s.damping              = 2. * linear_damping_ratio(p.restitution);
+        return s;
+      };
+      return ContactModel::linear(spring(c.sphere), spring(c.wall));
+    }
+    return ContactModel::hertz_mindlin({c.sphere.young, c.sphere.poisson}, {c.wall.young, c.wall.poisson},
+                                       c.sphere.friction, c.wall.friction, c.sphere.restitution,
+                                       c.wall.restitution);
+  }
 
   std::unique_ptr<Simulation> build_granular_box(const GranularBoxParameters &prm,
                                                  const std::string &input_directory)

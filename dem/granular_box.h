@@ -26,6 +26,9 @@ namespace interlock::dem
     std::string   output_directory;
   };
 
+  /** The contact model of `subsection Contact` (linear springs or Hertz–Mindlin). */
+  ContactModel make_contact_model(const ContactParameters &contact);
+
   /**
    * Build the system of the granular-box scenario: spheres from the Particles source, the
    * walls of Walls/Box (less Open faces) and Walls/Extra walls, the contact model. Checks that

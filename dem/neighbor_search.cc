@@ -105,14 +105,32 @@ namespace interlock::dem
     }
   }
 
-  std::vector<std::uint32_t> NeighborSearch::locality_order() const
+  std::vector<std::uint32_t> NeighborSearch::locality_order(const std::vector<std::uint32_t> *group) const
   {
+    constexpr std::uint32_t no_group = 0xffffffffu;
     const std::size_t          n = finest_cell_.size();
-    std::vector<std::uint32_t> order(n);
+    std::vector<std::uint32_t> order(n), key(finest_cell_);
     for (std::size_t i = 0; i < n; ++i)
       order[i] = static_cast<std::uint32_t>(i);
-    std::stable_sort(order.begin(), order.end(), [this](const std::uint32_t a, const std::uint32_t b) {
-      return finest_cell_[a] < finest_cell_[b];
+    if (group)
+    {
+      // Members of a group sort together, at the smallest cell any of them is in.
+      std::vector<std::uint32_t> group_cell;
+      for (std::size_t i = 0; i < n; ++i)
+        if ((*group)[i] != no_group)
+        {
+          if ((*group)[i] >= group_cell.size())
+            group_cell.resize((*group)[i] + 1, no_group);
+          group_cell[(*group)[i]] = std::min(group_cell[(*group)[i]], finest_cell_[i]);
+        }
+      for (std::size_t i = 0; i < n; ++i)
+        if ((*group)[i] != no_group)
+          key[i] = group_cell[(*group)[i]];
+    }
+    std::stable_sort(order.begin(), order.end(), [&](const std::uint32_t a, const std::uint32_t b) {
+      if (key[a] != key[b])
+        return key[a] < key[b];
+      return group && (*group)[a] < (*group)[b];
     });
     return order;
   }

@@ -36,8 +36,9 @@ namespace interlock::dem
      */
     void bin(const std::vector<Vec3> &position, const std::vector<double> &radius, double skin);
 
-    /** A permutation that sorts spheres by finest-level cell (z, y, x order) for locality. */
-    std::vector<std::uint32_t> locality_order() const;
+    /** A permutation that sorts spheres by finest-level cell (z, y, x order) for locality.
+     * With @p group, members of one group (a clump) stay together. */
+    std::vector<std::uint32_t> locality_order(const std::vector<std::uint32_t> *group = nullptr) const;
 
     /** All pairs within the skin, each once, rows in owner order. OpenMP-parallel, and the
      * result does not depend on the number of threads. With @p group, spheres of the same

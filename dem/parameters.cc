@@ -17,18 +17,18 @@ namespace interlock::dem
   {
     const List vec3_pattern(Double(), 3, 3, ",");
     const List box_pattern(Double(), 6, 6, ",");
-
-    Box parse_box(const std::string &text, const std::string &entry)
-    {
-      const auto v = dealii::Utilities::string_to_double(dealii::Utilities::split_string_list(text, ','));
-      const Box  b{{v[0], v[1], v[2]}, {v[3], v[4], v[5]}};
-      AssertThrow(b.hi.x > b.lo.x && b.hi.y > b.lo.y && b.hi.z > b.lo.z,
-                  dealii::ExcMessage(entry + " = " + text +
-                                     " is not a box: give x0, y0, z0, x1, y1, z1 with x1 > x0, "
-                                     "y1 > y0, z1 > z0 (m)."));
-      return b;
-    }
   } // namespace
+
+  Box parse_box(const std::string &text, const std::string &entry)
+  {
+    const auto v = dealii::Utilities::string_to_double(dealii::Utilities::split_string_list(text, ','));
+    const Box  b{{v[0], v[1], v[2]}, {v[3], v[4], v[5]}};
+    AssertThrow(b.hi.x > b.lo.x && b.hi.y > b.lo.y && b.hi.z > b.lo.z,
+                dealii::ExcMessage(entry + " = " + text +
+                                   " is not a box: give x0, y0, z0, x1, y1, z1 with x1 > x0, "
+                                   "y1 > y0, z1 > z0 (m)."));
+    return b;
+  }
 
   Vec3 parse_vec3(const std::string &text)
   {

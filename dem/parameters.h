@@ -92,6 +92,9 @@ namespace interlock::dem
     void        parse(dealii::ParameterHandler &prm);
   };
 
+  /** Parse "x0, y0, z0, x1, y1, z1" into a Box; throws naming @p entry unless x1 > x0 etc. */
+  Box parse_box(const std::string &text, const std::string &entry);
+
   /** Parse "x, y, z" into a Vec3 (the pattern has already checked the form). */
   Vec3 parse_vec3(const std::string &text);
 } // namespace interlock::dem

@@ -200,6 +200,7 @@ namespace interlock::dem
                 ExcMessage("Clump shape '" + shape.name +
                            "' has no members or no volume: build it with make_clump_body()."));
     shapes_.push_back(shape);
+    shape_bounding_radius_.push_back(shape.bounding_radius());
     return static_cast<std::uint32_t>(shapes_.size() - 1);
   }
 
@@ -265,25 +266,28 @@ namespace interlock::dem
 
   double Simulation::place_members(const std::size_t c, const bool move)
   {
+    // The members' displacement over the step is bounded without reading their old
+    // positions: |ΔX| + Δθ ρ, ρ the bounding radius and Δθ ≤ Σ_k |L_k|/I_k Δt ≤ √3 |L|/I_min Δt
+    // the angle of the NO_SQUISH turns (|L| is fixed during the drift).
     const RotationMatrix r(clumps_.orientation[c]);
     const Vec3           X  = clumps_.position[c];
     const Vec3          &I  = clumps_.principal_inertia[c];
     const Vec3           lb = r.apply_transpose(clumps_.angular_momentum[c]);
     const Vec3           omega = r.apply({lb.x / I.x, lb.y / I.y, lb.z / I.z});
-    double               max_sq = 0.;
     for (std::uint32_t m = clumps_.member_offset[c]; m < clumps_.member_offset[c + 1]; ++m)
     {
       const std::uint32_t i = clumps_.member[m];
       if (move)
-      {
-        const Vec3 x = X + r.apply(spheres_.body_offset[i]);
-        max_sq       = std::max(max_sq, norm_square(x - spheres_.position[i]));
-        spheres_.position[i] = x;
-      }
+        spheres_.position[i] = X + r.apply(spheres_.body_offset[i]);
       spheres_.velocity[i]         = clumps_.velocity[c] + cross(omega, spheres_.position[i] - X);
       spheres_.angular_velocity[i] = omega;
     }
-    return std::sqrt(max_sq);
+    if (!move)
+      return 0.;
+    const double dt = settings_.time_step;
+    return (norm(clumps_.velocity[c]) +
+            std::sqrt(3.) * norm(clumps_.angular_momentum[c]) / std::min({I.x, I.y, I.z}) *
+              shape_bounding_radius_[clumps_.shape[c]]) * dt;
   }
 
   void Simulation::integrate_clumps(const Kick kick)
@@ -294,7 +298,7 @@ namespace interlock::dem
     const long   n     = static_cast<long>(clumps_.size());
     double       local = 0., max_move = 0.;
     long         bad   = -1;
-#pragma omp parallel for schedule(static) reduction(+ : local) reduction(max : max_move, bad) if (n > settings_.min_spheres_for_threads / 8)
+#pragma omp parallel for schedule(static) reduction(+ : local) reduction(max : bad) if (n > settings_.min_spheres_for_threads / 8)
     for (long c = 0; c < n; ++c)
     {
       // Member forces and torques reduced to the body, in member order (deterministic).
@@ -326,15 +330,24 @@ namespace interlock::dem
       clumps_.velocity[c] += (h * clumps_.inv_mass[c]) * f;
       clumps_.angular_momentum[c] += h * t;
       if (kick == Kick::and_next_drift)
-      {
         clumps_.position[c] += dt * clumps_.velocity[c];
-        clumps_.orientation[c] = free_rotation(clumps_.orientation[c], clumps_.angular_momentum[c],
-                                               clumps_.principal_inertia[c], dt);
-      }
       if (!(norm_square(clumps_.velocity[c]) + norm_square(clumps_.angular_momentum[c]) <
             std::numeric_limits<double>::max()))
         bad = std::max(bad, c);
-      else
+    }
+    // The rotations in a loop of their own: each is a chain of dependent turns, and short
+    // independent iterations let the processor overlap the chains of neighbouring clumps.
+    if (kick == Kick::and_next_drift && bad < 0)
+    {
+#pragma omp parallel for schedule(static) if (n > settings_.min_spheres_for_threads / 8)
+      for (long c = 0; c < n; ++c)
+        clumps_.orientation[c] =
+          free_rotation(clumps_.orientation[c], clumps_.angular_momentum[c], clumps_.principal_inertia[c], dt);
+    }
+    if (kick != Kick::none && bad < 0)
+    {
+#pragma omp parallel for schedule(static) reduction(max : max_move) if (n > settings_.min_spheres_for_threads / 8)
+      for (long c = 0; c < n; ++c)
         max_move = std::max(max_move, place_members(c, kick == Kick::and_next_drift));
     }
     displacement_bound_ += max_move;
@@ -389,7 +402,8 @@ namespace interlock::dem
     search_.bin(spheres_.position, spheres_.radius, settings_.skin);
     if (settings_.sort_for_locality)
     {
-      const std::vector<std::uint32_t> order = search_.locality_order();
+      const std::vector<std::uint32_t> order =
+        search_.locality_order(clumps_.size() > 0 ? &spheres_.clump : nullptr);
       spheres_.permute(order);
       for (std::size_t k = 0; k < n; ++k)
         new_of_old[order[k]] = static_cast<std::uint32_t>(k);

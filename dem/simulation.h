@@ -192,7 +192,7 @@ namespace interlock::dem
      * (when @p kick says so) drift and rotate, then place the members. */
     void integrate_clumps(Kick kick);
     /** Member positions (if @p move), velocities and spin from the pose of clump @p c;
-     * returns the largest member displacement (m). */
+     * returns a bound on the members' displacement over the step when they move (m). */
     double place_members(std::size_t c, bool move);
     /** Largest sphere displacement since the last rebuild (m). */
     double max_displacement() const;
@@ -206,6 +206,7 @@ namespace interlock::dem
     SphereSet          spheres_;
     ClumpSet           clumps_;
     std::vector<ClumpBody> shapes_;
+    std::vector<double>    shape_bounding_radius_; ///< of shapes_, m
     std::vector<Wall>  walls_;
     NeighborSearch     search_;
 

@@ -282,6 +282,16 @@ namespace interlock::dem
       sim->run_steps(block);
       check_time("settling after compaction");
     }
+    // The grains settle a little once friction is back: let the platen follow them down
+    // until it carries them again, so that the porosity from its height is the specimen's.
+    platen.velocity = {0., 0., -p.platen_speed};
+    while (stress() < contact_stress)
+    {
+      sim->run_steps(fine);
+      check_time("settling after compaction");
+    }
+    platen.velocity = {};
+    sim->run_steps(fine);
     report.total_time          = sim->time();
     report.height              = sim->walls()[5].vertex(0).z - p.box_lo.z;
     report.porosity            = platen_porosity(*sim, p.box_lo, p.box_hi);

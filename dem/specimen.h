@@ -52,7 +52,8 @@ namespace interlock::dem
    * grain–grain friction (denser packings for lower friction, the usual PFC practice) until at
    * rest; (3) the top platen is lowered at constant speed until the porosity measured from its
    * height reaches the target (or, with no target, until it carries the grains' contact);
-   * (4) the friction of @p model is restored and the specimen settles under the held platen.
+   * (4) the friction of @p model is restored, the specimen settles under the held platen, and
+   * the platen follows it down until it carries the grains again (1 % of their weight).
    *
    * @p model is the final contact model (its sphere–sphere friction is replaced by the
    * deposition friction for steps 2–3); @p settings the time loop's. @p progress, if given,

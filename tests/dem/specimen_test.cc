@@ -105,9 +105,10 @@ TEST(Specimen, UniformRotationsAreUniform)
 }
 
 // Deposition then compaction to a target 0.02 below the as-deposited porosity: the platen
-// stops at the target (within one check interval of platen travel), the grains are at rest
-// and carry the platen. Then the same specimen, continued from a saved state, follows the
-// same trajectory bit for bit.
+// stops at the target, the grains settle a little more once their friction is restored and
+// the platen follows them until it carries them again — so the porosity ends at or below the
+// target, by at most 0.01 here. Then the same specimen, continued from a saved state, follows
+// the same trajectory bit for bit.
 TEST(Specimen, CompactsToTargetAndSavedStateContinuesBitwise)
 {
   SpecimenReport loose;
@@ -121,9 +122,8 @@ TEST(Specimen, CompactsToTargetAndSavedStateContinuesBitwise)
   SpecimenReport dense;
   auto           sim = prepare_specimen(p, grain_contacts(), grain_settings(), dense);
   std::printf("compacted to %.4f:\n%s", p.target_porosity, dense.summary().c_str());
-  const double travel = p.platen_speed * 2e-4 / dense.height; // porosity change per check
   EXPECT_LE(dense.porosity, p.target_porosity);
-  EXPECT_GT(dense.porosity, p.target_porosity - 2. * travel);
+  EXPECT_GT(dense.porosity, p.target_porosity - 0.01);
   EXPECT_GT(dense.platen_stress, 0.);
   EXPECT_NEAR(dense.dry_unit_weight, (1. - dense.porosity) * 2100. * 9.81, 1e-9 * dense.dry_unit_weight);
 

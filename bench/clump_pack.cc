@@ -1,0 +1,174 @@
+// Timing driver for bench/clump_pack.sh: a pack of rigid clumps (default 10,648 grains of the
+// shipped 8-sphere template basalt_typical_a, d_eq = 6 mm) settling in a closed box under
+// gravity, or — for the overhead figure — the same number of free spheres of the members' mean
+// radius. Not a test.
+//
+//   clump_pack_bench clumps|spheres [n_grains=10648] [settle_steps=20000] [timed_steps=4000] [yade_file]
+//
+// With yade_file, the members after settling (x, y, z, r, clump) are written there, so that
+// bench/clump_pack_yade.py times YADE on the same state.
+//
+// Contacts: linear springs k_n 4.82e5, k_t 2.41e5 N/m, μ 0.69, no damping (the peer workload's
+// law of ../shared/bench/); ρ 2100 kg/m³; Δt 0.9 × 0.2 × the critical step.
+
+#include <dem/clump.h>
+#include <dem/granular_box.h>
+#include <dem/specimen.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <random>
+
+#ifndef INTERLOCK_SOURCE_DIR
+#  define INTERLOCK_SOURCE_DIR "."
+#endif
+
+using namespace interlock::dem;
+
+namespace
+{
+  constexpr double d_eq = 0.006, density = 2100.;
+
+  ContactModel peer_contacts()
+  {
+    LinearSpring l;
+    l.normal_stiffness     = 4.82e5;
+    l.tangential_stiffness = 2.41e5;
+    l.friction             = 0.69;
+    return ContactModel::linear(l, l);
+  }
+
+  /**
+   * Grains on a dense lattice: turned from the body frame by random angles up to 0.05 rad, at
+   * spacings of the body-frame extents plus what such a turn can add and a 2 % gap — so that
+   * under gravity the pack closes within the settling steps, as the peer workload's does.
+   */
+  std::unique_ptr<Simulation> clump_pack(const int n_side, const ClumpBody &shape, const SimulationSettings &s,
+                                         Vec3 &box_hi)
+  {
+    auto         sim     = std::make_unique<Simulation>(peer_contacts(), s);
+    const double max_turn = 0.05;
+    Vec3         spacing;
+    for (int a = 0; a < 3; ++a)
+    {
+      double lo = 1e300, hi = -1e300;
+      for (std::size_t m = 0; m < shape.member_offset.size(); ++m)
+      {
+        lo = std::min(lo, shape.member_offset[m][a] - shape.member_radius[m]);
+        hi = std::max(hi, shape.member_offset[m][a] + shape.member_radius[m]);
+      }
+      spacing[a] = 1.02 * (hi - lo + 2. * max_turn * shape.bounding_radius());
+    }
+    box_hi            = {n_side * spacing.x, n_side * spacing.y, 1.2 * n_side * spacing.z};
+    const auto   body = sim->add_clump_body(shape);
+    std::mt19937_64                        rng(5);
+    std::uniform_real_distribution<double> u(0., 1.);
+    std::uint64_t                          id = 0;
+    for (int k = 0; k < n_side; ++k)
+      for (int j = 0; j < n_side; ++j)
+        for (int i = 0; i < n_side; ++i)
+        {
+          const Quaternion axis = uniform_rotation(u(rng), u(rng), u(rng));
+          const Quaternion turn = Quaternion::from_axis_angle(rotate(axis, {1., 0., 0.}), max_turn * u(rng));
+          sim->add_clump(body, density, {(i + 0.5) * spacing.x, (j + 0.5) * spacing.y, (k + 0.5) * spacing.z},
+                         turn, id);
+          id += shape.member_offset.size();
+        }
+    return sim;
+  }
+
+  /** As many free spheres of the members' mean radius, on a cubic lattice with 5 % gaps. */
+  std::unique_ptr<Simulation> sphere_pack(const std::size_t n, const double r, const SimulationSettings &s,
+                                          Vec3 &box_hi)
+  {
+    auto         sim    = std::make_unique<Simulation>(peer_contacts(), s);
+    const int    n_side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(n))));
+    const double spacing = 2.1 * r;
+    box_hi = {n_side * spacing, n_side * spacing, 1.2 * n_side * spacing};
+    std::size_t id = 0;
+    for (int k = 0; k < n_side && id < n; ++k)
+      for (int j = 0; j < n_side && id < n; ++j)
+        for (int i = 0; i < n_side && id < n; ++i, ++id)
+          sim->spheres().add(id, {(i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing}, r, density);
+    return sim;
+  }
+} // namespace
+
+int main(int argc, char **argv)
+{
+  try
+  {
+    dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+    const std::string mode = argc > 1 ? argv[1] : "clumps";
+    AssertThrow(mode == "clumps" || mode == "spheres",
+                dealii::ExcMessage("usage: clump_pack_bench clumps|spheres [n_grains] [settle] [timed] [yade_file]"));
+    const long        n_grains  = argc > 2 ? std::stol(argv[2]) : 10648;
+    const long        settle    = argc > 3 ? std::stol(argv[3]) : 20000;
+    const long        timed     = argc > 4 ? std::stol(argv[4]) : 4000;
+    const std::string yade_file = argc > 5 ? argv[5] : "";
+    const int   n_side   = static_cast<int>(std::lround(std::cbrt(static_cast<double>(n_grains))));
+
+    const ClumpShape  source = read_clump_shape(INTERLOCK_SOURCE_DIR "/data/templates/basalt_typical_a_s08.csv");
+    const ClumpBody   body0  = make_clump_body(source);
+    const ClumpBody   shape  = scaled(body0, d_eq / body0.equivalent_diameter());
+    double            r_mean = 0.;
+    for (const double r : shape.member_radius)
+      r_mean += r / shape.member_radius.size();
+
+    // Δt = 0.9 × safety (0.2) × the critical step of Simulation (clumps: translation and
+    // rotation about the least axis with the bounding radius as lever; spheres: rotation).
+    const double m_grain = density * shape.solid_volume;
+    const double dt_crit = mode == "spheres" ?
+                             std::sqrt(0.4 * density * 4. / 3. * M_PI * std::pow(r_mean, 3) / 4.82e5) :
+                             std::min(std::sqrt(m_grain / 4.82e5),
+                                      std::sqrt(density * shape.solid_volume / shape.volume * shape.principal_moments.x /
+                                                (4.82e5 * std::pow(shape.bounding_radius(), 2))));
+    SimulationSettings settings;
+    settings.time_step = 0.9 * 0.2 * dt_crit;
+
+    Vec3 hi;
+    auto sim = mode == "spheres" ?
+                 sphere_pack(static_cast<std::size_t>(n_side) * n_side * n_side * shape.member_radius.size(), r_mean,
+                             settings, hi) :
+                 clump_pack(n_side, shape, settings, hi);
+    for (const Wall &w : box_walls({0., 0., 0.}, hi))
+      sim->walls().push_back(w);
+
+    const double dt = settings.time_step;
+    sim->setup();
+    const int threads = set_threads(0);
+    sim->run_steps(settle);
+    if (!yade_file.empty())
+    {
+      // Member spheres with their clump index, and the box, for bench/clump_pack_yade.py.
+      std::ofstream out(yade_file);
+      out.precision(17);
+      out << hi.x << ',' << hi.y << ',' << hi.z << ',' << dt << ",-1\n";
+      const SphereSet &s = sim->spheres();
+      for (std::size_t i = 0; i < s.size(); ++i)
+        out << s.position[i].x << ',' << s.position[i].y << ',' << s.position[i].z << ',' << s.radius[i] << ','
+            << static_cast<long>(s.clump[i] == SphereSet::no_clump ? -1 : static_cast<long>(s.clump[i])) << '\n';
+    }
+    const auto start = std::chrono::steady_clock::now();
+    sim->run_steps(timed);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double n_spheres = static_cast<double>(sim->spheres().size());
+    const double n_bodies  = mode == "spheres" ? n_spheres : static_cast<double>(sim->clumps().size());
+    std::size_t  active    = sim->contacts().size();
+    std::cout << "mode " << mode << " threads " << threads << " bodies " << n_bodies << " spheres " << n_spheres
+              << " dt " << dt << " timed_steps " << timed << " seconds " << seconds << " ns_per_sphere_step "
+              << 1e9 * seconds / (n_spheres * timed) << " ns_per_body_step " << 1e9 * seconds / (n_bodies * timed)
+              << " contacts_per_sphere " << active / n_spheres << " bytes_per_sphere "
+              << sim->memory_consumption() / n_spheres << '\n';
+  }
+  catch (const std::exception &e)
+  {
+    std::cerr << "clump_pack_bench: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Clump speed: a pack of N_GRAINS (default 10,648) rigid clumps of the shipped 8-sphere template
+# basalt_typical_a (d_eq 6 mm) settling under gravity in a closed box, linear springs of the
+# peer workload; Interlock on 1 and 2 threads, the same number of free spheres (clump
+# overhead), and — when `yade` is installed — YADE on the same settled pack, one thread, in
+# this one invocation. Figures are ns per sphere-step (and per clump-step).
+#
+#   bench/clump_pack.sh        (BUILD_DIR=build; N_GRAINS, SETTLE, TIMED, YADE_STEPS to change)
+#
+# Ends with one machine-readable RESULT line.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${BUILD_DIR:-$root/build}
+n=${N_GRAINS:-10648}
+settle=${SETTLE:-40000}
+timed=${TIMED:-2000}
+yade_steps=${YADE_STEPS:-200}
+
+if [[ ! -x $build/bench/clump_pack_bench ]]; then
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
+  cmake --build "$build" --target clump_pack_bench -j2
+fi
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+field() { sed -n "s/.* $1 \([0-9.e+-]*\).*/\1/p"; }
+run() { # mode threads [yade file] -> the bench line
+  OMP_NUM_THREADS=$2 OMP_PROC_BIND=true "$build/bench/clump_pack_bench" "$1" "$n" "$settle" "$timed" ${3:-}
+}
+
+echo "clumps, 1 thread ..." >&2;  c1=$(run clumps 1 "$work/pack.csv"); echo "$c1"
+echo "clumps, 2 threads ..." >&2; c2=$(run clumps 2); echo "$c2"
+echo "free spheres, 1 thread ..." >&2; s1=$(run spheres 1); echo "$s1"
+echo "free spheres, 2 threads ..." >&2; s2=$(run spheres 2); echo "$s2"
+c1_ns=$(echo "$c1" | field ns_per_sphere_step); c2_ns=$(echo "$c2" | field ns_per_sphere_step)
+s1_ns=$(echo "$s1" | field ns_per_sphere_step)
+yade_ns=nan
+if command -v yade > /dev/null 2>&1; then
+  echo "yade, 1 thread, same pack ..." >&2
+  y=$(yade -j1 -n -x "$root/bench/clump_pack_yade.py" "$work/pack.csv" "$yade_steps" 2>/dev/null | grep "^yade spheres")
+  echo "$y"
+  yade_ns=$(echo "$y" | field ns_per_sphere_step)
+fi
+awk -v c1="$c1_ns" -v c2="$c2_ns" -v s1="$s1_ns" -v y="$yade_ns" 'BEGIN {
+  printf "clump overhead (clump pack vs as many free spheres, 1 thread): %.2f x\n", c1 / s1
+  printf "speed-up 1 -> 2 threads: %.2f x\n", c1 / c2
+  if (y != "nan") printf "YADE / Interlock per sphere-step: %.1f x\n", y / c1
+  printf "RESULT clump_ns_1t=%.2f clump_ns_2t=%.2f sphere_ns_1t=%.2f yade_ns_1core=%s overhead=%.3f speedup_2t=%.3f ratio_vs_yade=%s\n",
+         c1, c2, s1, y, c1 / s1, c1 / c2, (y == "nan" ? "nan" : sprintf("%.2f", y / c1))
+}'

@@ -1,0 +1,243 @@
+#include <dem/granular_box.h>
+#include <dem/output.h>
+#include <dem/shape/grading.h>
+#include <dem/specimen_scenario.h>
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/utilities.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace interlock::dem
+{
+  using dealii::ExcMessage;
+  using dealii::ParameterHandler;
+  namespace Patterns = dealii::Patterns;
+  namespace fs       = std::filesystem;
+
+  namespace
+  {
+    std::string fmt(const double x, const char *format = "%.3g")
+    {
+      char buffer[48];
+      std::snprintf(buffer, sizeof(buffer), format, x);
+      return buffer;
+    }
+
+    std::string resolve(const std::string &file, const std::string &input_directory)
+    {
+      fs::path p(file);
+      if (p.is_relative() && !input_directory.empty() && !fs::exists(p))
+        p = fs::path(input_directory) / p;
+      return p.string();
+    }
+  } // namespace
+
+  void SpecimenInputParameters::declare(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Specimen");
+    prm.declare_entry("Box", "0, 0, 0, 0.1, 0.1, 0.1", Patterns::List(Patterns::Double(), 6, 6, ","),
+                      "The container x0, y0, z0, x1, y1, z1 (m); its top face is the compaction platen.");
+    prm.declare_entry("Templates", "", Patterns::List(Patterns::FileName(), 0, 1000, ","),
+                      "Grain shapes: template files of data/templates/ (x_m,y_m,z_m,radius_m with "
+                      "a header, see docs/shapes.md), comma separated; each grain takes one at random. "
+                      "Relative to the working directory or the input file.");
+    prm.declare_entry("Grading", "", Patterns::FileName(),
+                      "Sieve table (CSV: size_m, percent_passing), e.g. data/gradings/seed_capping.csv.");
+    prm.declare_entry("Scalping size", "0", Patterns::Double(0.),
+                      "Lower cut-off (m): grains finer than this are not generated (0: the smallest sieve).");
+    prm.declare_entry("Scalping", "replace", Patterns::Selection("drop|replace"),
+                      "What happens to the mass below the cut-off: 'drop' it, or 'replace' it by grains "
+                      "of the smallest retained class (keeps the mass).");
+    prm.declare_entry("Density", "2100", Patterns::Double(0.), "Grain density rho_s (kg/m^3).");
+    prm.declare_entry("Deposition friction", "0.1", Patterns::Double(0.),
+                      "Grain-grain friction coefficient while depositing and compacting; lower gives "
+                      "a denser specimen. The Contact friction is restored afterwards.");
+    prm.declare_entry("Target porosity", "0", Patterns::Double(0., 0.99),
+                      "Porosity to compact to (0: as deposited, the platen only brought into contact).");
+    prm.declare_entry("Target dry unit weight", "0", Patterns::Double(0.),
+                      "Alternative target (kN/m^3): porosity 1 - gamma_d / (rho_s g). 0: not used.");
+    prm.declare_entry("Estimated porosity", "0.4", Patterns::Double(0.05, 0.95),
+                      "Porosity assumed to size the grain set before preparation (the solid volume is "
+                      "box volume x (1 - this)); the target is used instead when given.");
+    prm.declare_entry("Generation height", "0", Patterns::Double(0.),
+                      "Height of the region grains are generated in (m); 0: twice the box height.");
+    prm.declare_entry("Maximum platen stress", "50000", Patterns::Double(0.),
+                      "Compaction gives up (target unreachable) beyond this platen stress (Pa).");
+    prm.declare_entry("Platen speed", "0.05", Patterns::Double(0.), "Platen speed while compacting (m/s).");
+    prm.declare_entry("Maximum time", "10", Patterns::Double(0.),
+                      "Simulated time allowed for the whole preparation (s).");
+    prm.declare_entry("Maximum grains", "200000", Patterns::Double(1.),
+                      "Refuse to generate more grains than this (raise the scalping size instead).");
+    prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed: sizes, positions, orientations.");
+    prm.leave_subsection();
+  }
+
+  void SpecimenInputParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Specimen");
+    box       = parse_box(prm.get("Box"), "Specimen/Box");
+    templates = dealii::Utilities::split_string_list(prm.get("Templates"), ',');
+    grading   = prm.get("Grading");
+    scalping_size          = prm.get_double("Scalping size");
+    scalping               = prm.get("Scalping");
+    density                = prm.get_double("Density");
+    deposition_friction    = prm.get_double("Deposition friction");
+    target_porosity        = prm.get_double("Target porosity");
+    target_dry_unit_weight = 1e3 * prm.get_double("Target dry unit weight");
+    estimated_porosity     = prm.get_double("Estimated porosity");
+    generation_height      = prm.get_double("Generation height");
+    max_platen_stress      = prm.get_double("Maximum platen stress");
+    platen_speed           = prm.get_double("Platen speed");
+    max_time               = prm.get_double("Maximum time");
+    max_grains             = prm.get_double("Maximum grains");
+    seed                   = static_cast<unsigned int>(prm.get_integer("Seed"));
+    prm.leave_subsection();
+    AssertThrow(!templates.empty(), ExcMessage("Specimen/Templates is empty: give at least one template file, "
+                                               "e.g. data/templates/basalt_typical_a_s08.csv."));
+    AssertThrow(!grading.empty(), ExcMessage("Specimen/Grading is empty: give a sieve table, e.g. "
+                                             "data/gradings/seed_capping.csv."));
+    AssertThrow(target_porosity == 0. || target_dry_unit_weight == 0.,
+                ExcMessage("Give Specimen/Target porosity or Specimen/Target dry unit weight, not both."));
+  }
+
+  void SpecimenScenarioParameters::declare(ParameterHandler &prm)
+  {
+    SimulationParameters::declare(prm);
+    ContactParameters::declare(prm);
+    SpecimenInputParameters::declare(prm);
+  }
+
+  void SpecimenScenarioParameters::parse(ParameterHandler &prm)
+  {
+    simulation.parse(prm);
+    contact.parse(prm);
+    specimen.parse(prm);
+  }
+
+  SpecimenReport run_specimen_scenario(const SpecimenScenarioParameters &prm, const std::string &input_directory,
+                                       const std::string &used_parameters, std::ostream &log)
+  {
+    const SpecimenInputParameters &in  = prm.specimen;
+    const std::string             &dir = prm.simulation.output_directory;
+    fs::create_directories(dir);
+    for (const char *stale : {"FAILED.txt", "summary.txt", "specimen.h5", "particles.vtu", "walls.vtu", "grading.csv"})
+      fs::remove(fs::path(dir) / stale);
+    {
+      std::ofstream out(fs::path(dir) / "used_parameters.prm");
+      out << used_parameters;
+    }
+    try
+    {
+      const int n_threads = set_threads(prm.simulation.threads);
+      const double g      = std::sqrt(prm.simulation.gravity.x * prm.simulation.gravity.x +
+                                      prm.simulation.gravity.y * prm.simulation.gravity.y +
+                                      prm.simulation.gravity.z * prm.simulation.gravity.z);
+      double target = in.target_porosity;
+      if (in.target_dry_unit_weight > 0.)
+      {
+        target = 1. - in.target_dry_unit_weight / (in.density * g);
+        AssertThrow(target > 0.2,
+                    ExcMessage("Specimen/Target dry unit weight = " + fmt(1e-3 * in.target_dry_unit_weight) +
+                               " kN/m^3 with Specimen/Density = " + fmt(in.density) +
+                               " kg/m^3 means a porosity of " + fmt(target) +
+                               ": rigid grains do not pack that densely. Check the grain density (basalt "
+                               "solids are about 2900 kg/m^3) or give Target porosity."));
+      }
+
+      // Shapes.
+      SpecimenParameters p;
+      for (const std::string &t : in.templates)
+        p.shapes.push_back(make_clump_body(read_clump_shape(resolve(t, input_directory))));
+      double spheres_per_grain = 0.;
+      for (const ClumpBody &b : p.shapes)
+        spheres_per_grain += static_cast<double>(b.member_offset.size()) / p.shapes.size();
+
+      // Grading, scalping, the job's size before anything is generated.
+      const GradingCurve curve  = GradingCurve::read_csv(resolve(in.grading, input_directory));
+      ScalpingParameters scalping;
+      scalping.cutoff   = in.scalping_size;
+      scalping.handling = in.scalping == "drop" ? ScalpingHandling::drop : ScalpingHandling::replace_by_smallest_retained_class;
+      const ScalpedGrading scalped = scalp(curve, scalping);
+      const Vec3           size    = in.box.hi - in.box.lo;
+      const double         n_est   = target > 0. ? target : in.estimated_porosity;
+      const SpecimenEstimate estimate =
+        estimate_specimen(scalped.curve, size.x * size.y * size.z, n_est,
+                          static_cast<unsigned int>(std::lround(spheres_per_grain)), in.density,
+                          prm.contact.sphere.normal_stiffness);
+      log << "specimen: " << scalped.report.description() << '\n' << estimate.summary() << '\n';
+      AssertThrow(estimate.n_grains <= in.max_grains,
+                  ExcMessage("The specimen would have " + fmt(estimate.n_grains) + " grains, more than "
+                             "Specimen/Maximum grains = " + fmt(in.max_grains) + ". Raise Specimen/Scalping size "
+                             "(now " + fmt(1e3 * scalped.report.cutoff) + " mm) or the maximum."));
+      p.diameters = sample_grain_sizes(scalped.curve, estimate.solid_volume, in.seed, in.max_grains);
+
+      p.box_lo              = in.box.lo;
+      p.box_hi              = in.box.hi;
+      p.generation_height   = in.generation_height;
+      p.density             = in.density;
+      p.deposition_friction = in.deposition_friction;
+      p.target_porosity     = target;
+      p.max_platen_stress   = in.max_platen_stress;
+      p.platen_speed        = in.platen_speed;
+      p.max_time            = in.max_time;
+      p.seed                = in.seed;
+
+      SimulationSettings settings;
+      settings.time_step        = prm.simulation.time_step;
+      settings.time_step_safety = prm.simulation.time_step_safety;
+      settings.gravity          = prm.simulation.gravity;
+      settings.local_damping    = prm.contact.local_damping;
+      double r_min = 1e300;
+      for (const ClumpBody &b : p.shapes)
+        for (const double r : b.member_radius)
+          r_min = std::min(r_min, r / b.equivalent_diameter());
+      settings.skin = prm.simulation.skin_factor * 2. * r_min * *std::min_element(p.diameters.begin(), p.diameters.end());
+
+      log << "specimen: " << p.diameters.size() << " grains, " << n_threads << " thread(s)\n";
+      const auto     start = std::chrono::steady_clock::now();
+      SpecimenReport report;
+      auto           sim   = prepare_specimen(p, make_contact_model(prm.contact), settings, report,
+                                      [&](const std::string &line) {
+                                        if (prm.simulation.progress)
+                                          log << line << '\n' << std::flush;
+                                      });
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+      sim->save_state((fs::path(dir) / "specimen.h5").string());
+      write_particles_vtu((fs::path(dir) / "particles.vtu").string(), *sim);
+      write_walls_vtu((fs::path(dir) / "walls.vtu").string(), *sim);
+      const GradingCurve achieved = sieve_grains(p.diameters, scalped.curve.sizes(), "generated specimen");
+      write_grading_csv(achieved, (fs::path(dir) / "grading.csv").string(),
+                        "Sieving of the generated grains (mass passing, equivalent-sphere diameter)");
+      const CharacteristicSizes want = scalped.curve.characteristic_sizes(), got = achieved.characteristic_sizes();
+
+      std::ofstream summary(fs::path(dir) / "summary.txt");
+      summary << "# Interlock specimen: complete\n"
+              << report.summary() << "target porosity " << (target > 0. ? fmt(target, "%.4f") : "none (as deposited)")
+              << "\n"
+              << scalped.report.description() << "\n"
+              << "grading (input after scalping -> generated): D10 " << fmt(1e3 * want.d10) << " -> " << fmt(1e3 * got.d10)
+              << " mm, D30 " << fmt(1e3 * want.d30) << " -> " << fmt(1e3 * got.d30) << " mm, D50 " << fmt(1e3 * want.d50)
+              << " -> " << fmt(1e3 * got.d50) << " mm, D60 " << fmt(1e3 * want.d60) << " -> " << fmt(1e3 * got.d60)
+              << " mm, Cu " << fmt(want.uniformity) << " -> " << fmt(got.uniformity) << ", Cc " << fmt(want.curvature)
+              << " -> " << fmt(got.curvature) << "\n"
+              << "wall time " << fmt(seconds) << " s\n"
+              << "saved state: specimen.h5\n";
+      log << "specimen: written to " << dir << " (summary.txt, specimen.h5, particles.vtu, walls.vtu, grading.csv)\n";
+      return report;
+    }
+    catch (const std::exception &e)
+    {
+      for (const char *partial : {"specimen.h5", "particles.vtu", "walls.vtu", "grading.csv"})
+        fs::remove(fs::path(dir) / partial);
+      std::ofstream failed(fs::path(dir) / "FAILED.txt");
+      failed << "The specimen scenario failed; nothing here is a result.\n" << e.what() << '\n';
+      throw;
+    }
+  }
+} // namespace interlock::dem

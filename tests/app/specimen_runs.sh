@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# The specimen scenario as CI runs it: a short preparation writes the saved state, the VTU
+# files, the generated grading and a summary with porosity and unit weight; bad input (a
+# missing template file, an impossible unit weight) fails with a message naming the entry,
+# a non-zero exit, FAILED.txt and no summary.
+#   specimen_runs.sh INTERLOCK_EXECUTABLE REPOSITORY_ROOT
+set -u
+exe=$1
+root=$2
+here=$(cd "$(dirname "$0")" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+check() { # NAME CONDITION-COMMAND...
+  local name=$1; shift
+  if "$@"; then passed=$((passed + 1)); echo "PASS $name"; else failed=$((failed + 1)); echo "FAIL $name"; fi
+}
+make_prm() { # OUT-DIR [sed expression] -> prm path
+  sed -e "s|OUT|$work/$1|" -e "s|ROOT|$root|g" ${2:+-e "$2"} "$here/specimen_short.prm" > "$work/$1.prm"
+  echo "$work/$1.prm"
+}
+
+prm=$(make_prm ok)
+check "--check accepts the specimen input" "$exe" --check "$prm"
+"$exe" "$prm" > "$work/ok.log" 2>&1
+rc=$?
+check "short specimen exits 0" test $rc -eq 0
+for f in summary.txt specimen.h5 particles.vtu walls.vtu grading.csv used_parameters.prm; do
+  check "short specimen wrote $f" test -s "$work/ok/$f"
+done
+check "no FAILED.txt after success" test ! -e "$work/ok/FAILED.txt"
+check "count and cost printed before generating" grep -q "grains" "$work/ok.log"
+check "summary reports porosity and unit weight" grep -q "porosity .*dry unit weight .* kN/m^3" "$work/ok/summary.txt"
+check "summary compares the grading" grep -q "D50" "$work/ok/summary.txt"
+check "saved state is HDF5" bash -c "head -c 8 '$work/ok/specimen.h5' | od -c | grep -q 'H   D   F'"
+check "porosity is a physical number (0.2-0.8)" awk '/^porosity/ { p = $2 + 0; exit !(p > 0.2 && p < 0.8) }' "$work/ok/summary.txt"
+
+prm=$(make_prm missing "s|basalt_typical_a_s08.csv|no_such_template.csv|")
+"$exe" "$prm" > "$work/missing.log" 2>&1
+rc=$?
+check "missing template file exits non-zero" test $rc -ne 0
+check "missing template file is named" grep -q "no_such_template.csv" "$work/missing.log"
+check "missing template leaves FAILED.txt, no summary" bash -c "test -e '$work/missing/FAILED.txt' && test ! -e '$work/missing/summary.txt'"
+
+prm=$(make_prm dense "/subsection Specimen/,/^end\$/ s|^end\$|  set Target dry unit weight = 19\nend|")
+"$exe" "$prm" > "$work/dense.log" 2>&1
+rc=$?
+check "impossible unit weight exits non-zero" test $rc -ne 0
+check "impossible unit weight names the entry" grep -q "Specimen/Target dry unit weight" "$work/dense.log"
+
+echo "$passed passed, $failed failed"
+test $failed -eq 0
