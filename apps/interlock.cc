@@ -4,6 +4,8 @@
 #include <coupling/coupling_info.h>
 #include <dem/granular_box.h>
 #include <dem/parameters.h>
+#include <dem/specimen_scenario.h>
+#include <fem/track_foundation.h>
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -22,11 +24,18 @@ namespace
 
   void declare_all(dealii::ParameterHandler &prm)
   {
-    prm.declare_entry("Scenario", "granular box", dealii::Patterns::Selection("granular box"),
+    prm.declare_entry("Scenario", "granular box",
+                      dealii::Patterns::Selection("granular box|specimen|track foundation"),
                       "What to run. 'granular box': spheres in a box of walls (pour, settle, "
-                      "compress), the DEM example. Direct shear, tensile test and coupled "
+                      "compress), the DEM example. 'specimen': capping grains as clumps from a "
+                      "grading, deposited and compacted to a target porosity, saved for later "
+                      "tests (subsection Specimen). 'track foundation': the FE-only layered "
+                      "track foundation under a sleeper load (subsection Track foundation; runs "
+                      "on any number of MPI ranks). Direct shear, tensile test and coupled "
                       "scenarios come with later issues.");
     interlock::dem::GranularBoxParameters::declare(prm);
+    interlock::dem::SpecimenInputParameters::declare(prm); // shares Simulation and Contact
+    interlock::fem::TrackFoundationParameters::declare(prm);
   }
 
   /** The part of a deal.II exception a user needs: the "Additional information" text. */
@@ -95,11 +104,44 @@ int main(int argc, char **argv)
       std::cerr << "interlock: unknown option or missing file '" << file << "'.\n" << usage;
       return 2;
     }
-    AssertThrow(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1,
-                dealii::ExcMessage("The granular-box scenario runs on one MPI rank (threads: "
-                                   "Simulation/Threads); start it without mpirun."));
-
     parse(prm, file);
+    if (prm.get("Scenario") == "track foundation")
+    {
+      interlock::fem::TrackFoundationParameters parameters;
+      parameters.parse(prm);
+      if (check_only)
+      {
+        if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+          std::cout << "interlock: " << file << " is valid (track foundation).\n";
+        return 0;
+      }
+      std::ostringstream used;
+      prm.print_parameters(used, dealii::ParameterHandler::PRM);
+      interlock::fem::run_track_foundation(parameters, MPI_COMM_WORLD, used.str(), std::cout);
+      return 0;
+    }
+
+    AssertThrow(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1,
+                dealii::ExcMessage("The DEM scenarios run on one MPI rank (threads: "
+                                   "Simulation/Threads); start it without mpirun."));
+    if (prm.get("Scenario") == "specimen")
+    {
+      interlock::dem::SpecimenScenarioParameters parameters;
+      parameters.simulation.parse(prm);
+      parameters.contact.parse(prm);
+      parameters.specimen.parse(prm);
+      if (check_only)
+      {
+        std::cout << "interlock: " << file << " is valid (specimen; the grading and templates are read "
+                  << "when it runs).\n";
+        return 0;
+      }
+      std::ostringstream used;
+      prm.print_parameters(used, dealii::ParameterHandler::PRM);
+      interlock::dem::run_specimen_scenario(parameters, std::filesystem::path(file).parent_path().string(),
+                                            used.str(), std::cout);
+      return 0;
+    }
     interlock::dem::GranularBoxParameters parameters;
     parameters.parse(prm);
     const std::string input_dir = std::filesystem::path(file).parent_path().string();

@@ -291,7 +291,6 @@ namespace interlock::dem
       check_time("settling after compaction");
     }
     platen.velocity = {};
-    sim->run_steps(fine);
     report.total_time          = sim->time();
     report.height              = sim->walls()[5].vertex(0).z - p.box_lo.z;
     report.porosity            = platen_porosity(*sim, p.box_lo, p.box_hi);
