@@ -53,6 +53,19 @@ namespace interlock::dem
       return 0.5 * dot(angular_momentum[c], angular_velocity(c));
     }
 
+    /** Reorder: new local index k holds what was at @p order[k] (member rows are not touched). */
+    void permute(const std::vector<std::uint32_t> &order)
+    {
+      auto apply = [&](auto &v) {
+        auto copy = v;
+        for (std::size_t k = 0; k < order.size(); ++k)
+          v[k] = copy[order[k]];
+      };
+      apply(global_id), apply(shape), apply(mass), apply(inv_mass), apply(principal_inertia);
+      apply(position), apply(velocity), apply(orientation), apply(angular_momentum);
+      apply(force), apply(torque);
+    }
+
     /** Bytes held by the arrays. */
     std::size_t memory_consumption() const
     {

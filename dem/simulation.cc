@@ -250,6 +250,24 @@ namespace interlock::dem
   {
     if (clumps_.size() == 0)
       return;
+    // Clumps in the order of their members (which the locality sort keeps together), so that
+    // the clump loops walk the sphere arrays front to back instead of jumping about.
+    const std::size_t          n_clumps = clumps_.size();
+    std::vector<std::uint32_t> first(n_clumps, 0xffffffffu);
+    for (std::size_t i = 0; i < spheres_.size(); ++i)
+      if (spheres_.clump[i] != SphereSet::no_clump)
+        first[spheres_.clump[i]] = std::min(first[spheres_.clump[i]], static_cast<std::uint32_t>(i));
+    std::vector<std::uint32_t> order(n_clumps), new_of_old(n_clumps);
+    for (std::size_t c = 0; c < n_clumps; ++c)
+      order[c] = static_cast<std::uint32_t>(c);
+    std::sort(order.begin(), order.end(), [&](auto a, auto b) { return first[a] < first[b]; });
+    for (std::size_t k = 0; k < n_clumps; ++k)
+      new_of_old[order[k]] = static_cast<std::uint32_t>(k);
+    clumps_.permute(order);
+    for (std::size_t i = 0; i < spheres_.size(); ++i)
+      if (spheres_.clump[i] != SphereSet::no_clump)
+        spheres_.clump[i] = new_of_old[spheres_.clump[i]];
+
     std::vector<std::uint32_t> &offset = clumps_.member_offset;
     offset.assign(clumps_.size() + 1, 0);
     for (std::size_t i = 0; i < spheres_.size(); ++i)
