@@ -88,9 +88,11 @@ namespace interlock::dem
       double s, c;
       if (std::abs(x) < 0.05)
       {
+        // Multiplications by the reciprocals, folded at compile time: a division by a constant
+        // stays a division (about 13 cycles, in the chain) unless it is written this way.
         const double x2 = x * x;
-        s = x * (1. - x2 / 6. * (1. - x2 / 20. * (1. - x2 / 42. * (1. - x2 / 72.))));
-        c = 1. - x2 / 2. * (1. - x2 / 12. * (1. - x2 / 30. * (1. - x2 / 56.)));
+        s = x * (1. - x2 * (1. / 6.) * (1. - x2 * (1. / 20.) * (1. - x2 * (1. / 42.) * (1. - x2 * (1. / 72.)))));
+        c = 1. - x2 * 0.5 * (1. - x2 * (1. / 12.) * (1. - x2 * (1. / 30.) * (1. - x2 * (1. / 56.))));
       }
       else
       {
