@@ -19,34 +19,35 @@ namespace interlock::dem
       return (1. / len) * n;
     }
 
-    /** Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 2005, §5.1.5). */
-    Vec3 closest_on_triangle(const Vec3 &p, const Vec3 &a, const Vec3 &b, const Vec3 &c)
-    {
-      const Vec3   ab = b - a, ac = c - a, ap = p - a;
-      const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-      if (d1 <= 0. && d2 <= 0.)
-        return a;
-      const Vec3   bp = p - b;
-      const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-      if (d3 >= 0. && d4 <= d3)
-        return b;
-      const double vc = d1 * d4 - d3 * d2;
-      if (vc <= 0. && d1 >= 0. && d3 <= 0.)
-        return a + (d1 / (d1 - d3)) * ab;
-      const Vec3   cp = p - c;
-      const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-      if (d6 >= 0. && d5 <= d6)
-        return c;
-      const double vb = d5 * d2 - d1 * d6;
-      if (vb <= 0. && d2 >= 0. && d6 <= 0.)
-        return a + (d2 / (d2 - d6)) * ac;
-      const double va = d3 * d6 - d5 * d4;
-      if (va <= 0. && (d4 - d3) >= 0. && (d5 - d6) >= 0.)
-        return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-      const double denom = 1. / (va + vb + vc);
-      return a + (vb * denom) * ab + (vc * denom) * ac;
-    }
   } // namespace
+
+  /** Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 2005, §5.1.5). */
+  Vec3 closest_point_on_triangle(const Vec3 &p, const Vec3 &a, const Vec3 &b, const Vec3 &c)
+  {
+    const Vec3   ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+    if (d1 <= 0. && d2 <= 0.)
+      return a;
+    const Vec3   bp = p - b;
+    const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+    if (d3 >= 0. && d4 <= d3)
+      return b;
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0. && d1 >= 0. && d3 <= 0.)
+      return a + (d1 / (d1 - d3)) * ab;
+    const Vec3   cp = p - c;
+    const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+    if (d6 >= 0. && d5 <= d6)
+      return c;
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0. && d2 >= 0. && d6 <= 0.)
+      return a + (d2 / (d2 - d6)) * ac;
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0. && (d4 - d3) >= 0. && (d5 - d6) >= 0.)
+      return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+    const double denom = 1. / (va + vb + vc);
+    return a + (vb * denom) * ab + (vc * denom) * ac;
+  }
 
   Wall Wall::triangle(const Vec3 &a, const Vec3 &b, const Vec3 &c, const std::string &name)
   {
@@ -75,11 +76,11 @@ namespace interlock::dem
   Vec3 Wall::closest_point_general(const Vec3 &p) const
   {
     if (shape_ == Shape::triangle)
-      return closest_on_triangle(p, vertices_[0], vertices_[1], vertices_[2]);
+      return closest_point_on_triangle(p, vertices_[0], vertices_[1], vertices_[2]);
     // A skew parallelogram: clamping in skew edge coordinates is not the Euclidean closest
     // point, so take the closer of its two triangles.
-    const Vec3 q1 = closest_on_triangle(p, vertices_[0], vertices_[1], vertices_[2]);
-    const Vec3 q2 = closest_on_triangle(p, vertices_[0], vertices_[2], vertices_[3]);
+    const Vec3 q1 = closest_point_on_triangle(p, vertices_[0], vertices_[1], vertices_[2]);
+    const Vec3 q2 = closest_point_on_triangle(p, vertices_[0], vertices_[2], vertices_[3]);
     return norm_square(p - q1) <= norm_square(p - q2) ? q1 : q2;
   }
 

@@ -92,6 +92,10 @@ namespace interlock::dem
     Vec3                e1_scaled_, e2_scaled_;
     bool                orthogonal_ = false;
   };
+  /** Closest point to @p p on the triangle a, b, c (Ericson 2005, Real-Time Collision
+   * Detection, §5.1.5). */
+  Vec3 closest_point_on_triangle(const Vec3 &p, const Vec3 &a, const Vec3 &b, const Vec3 &c);
+
   /**
    * The six faces of the axis-aligned box [lo, hi] as rectangles named -x, +x, -y, +y, -z, +z
    * (in that order).

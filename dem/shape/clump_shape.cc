@@ -1,4 +1,5 @@
 #include <dem/shape/clump_shape.h>
+#include <dem/shape/text_fields.h>
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/utilities.h>
@@ -14,24 +15,8 @@ namespace interlock::dem
 
   namespace
   {
-    std::string trim(const std::string &s)
-    {
-      const std::size_t a = s.find_first_not_of(" \t\r");
-      if (a == std::string::npos)
-        return "";
-      const std::size_t b = s.find_last_not_of(" \t\r");
-      return s.substr(a, b - a + 1);
-    }
-
-    bool parse_double(const std::string &token, double &value)
-    {
-      const std::string t = trim(token);
-      if (t.empty())
-        return false;
-      char *end = nullptr;
-      value     = std::strtod(t.c_str(), &end);
-      return end != t.c_str() && *end == '\0' && std::isfinite(value);
-    }
+    using text_fields::parse_double;
+    using text_fields::trim;
   } // namespace
 
   ClumpShape scaled_to_size(const ClumpShape &shape, const double equivalent_diameter)

@@ -1,4 +1,5 @@
 #include <dem/shape/grading.h>
+#include <dem/shape/text_fields.h>
 #include <dem/shape/random.h>
 
 #include <deal.II/base/exceptions.h>
@@ -24,24 +25,8 @@ namespace interlock::dem
 
     std::string mm(const double size) { return format("%.4g mm", 1e3 * size); }
 
-    std::string trim(const std::string &s)
-    {
-      const std::size_t a = s.find_first_not_of(" \t\r");
-      if (a == std::string::npos)
-        return "";
-      const std::size_t b = s.find_last_not_of(" \t\r");
-      return s.substr(a, b - a + 1);
-    }
-
-    bool parse_double(const std::string &token, double &value)
-    {
-      const std::string t = trim(token);
-      if (t.empty())
-        return false;
-      char *end = nullptr;
-      value     = std::strtod(t.c_str(), &end);
-      return end != t.c_str() && *end == '\0' && std::isfinite(value);
-    }
+    using text_fields::parse_double;
+    using text_fields::trim;
 
     double sphere_volume(const double d) { return M_PI / 6. * d * d * d; }
   } // namespace
