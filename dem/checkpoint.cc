@@ -20,7 +20,7 @@ namespace interlock::dem
 
   namespace
   {
-    constexpr int format_version = 1;
+    constexpr int format_version = 2; // 2: bonds
 
     template <typename T>
     hid_t h5_type()
@@ -196,7 +196,7 @@ namespace interlock::dem
   {
     AssertThrow(is_set_up_, ExcMessage("Simulation::save_state(): call setup() (or load_state()) first."));
     StateFile f(path, true);
-    for (const char *g : {"scalars", "spheres", "clumps", "shapes", "walls", "pairs", "wall_contacts"})
+    for (const char *g : {"scalars", "spheres", "clumps", "shapes", "walls", "pairs", "wall_contacts", "bonds"})
       f.group(g);
 
     f.write_scalar("format_version", static_cast<std::uint32_t>(format_version));
@@ -211,6 +211,8 @@ namespace interlock::dem
     f.write_scalar("dissipated_viscous_J", dissipated_viscous_);
     f.write_scalar("dissipated_local_J", dissipated_local_);
     f.write_scalar("work_by_walls_J", work_by_walls_);
+    f.write_scalar("released_by_breakage_J", released_by_breakage_);
+    f.write_scalar("bonds_broke", static_cast<std::uint8_t>(bonds_broke_));
 
     const SphereSet &s = spheres_;
     f.write("spheres/global_id", s.global_id);
@@ -313,6 +315,18 @@ namespace interlock::dem
     f.write("wall_contacts/force", wall_force_);
     f.write("wall_contacts/point", wall_point_);
     f.write("wall_contacts/memory", wall_memory_);
+
+    f.write("bonds/laws", bond_laws_);
+    f.write("bonds/a", bonds_.a);
+    f.write("bonds/b", bonds_.b);
+    f.write("bonds/law", bonds_.law);
+    f.write("bonds/group", bonds_.group);
+    f.write("bonds/rib", bonds_.rib);
+    f.write("bonds/section", bonds_.section);
+    f.write("bonds/rest_length", bonds_.rest_length);
+    f.write("bonds/state", bonds_.state);
+    f.write("bonds/intact", bonds_.intact);
+    f.write("bonds/load", bonds_.load);
   }
 
   void Simulation::load_state(const std::string &path)
@@ -333,6 +347,8 @@ namespace interlock::dem
     dissipated_viscous_        = f.read_scalar<double>("dissipated_viscous_J");
     dissipated_local_          = f.read_scalar<double>("dissipated_local_J");
     work_by_walls_             = f.read_scalar<double>("work_by_walls_J");
+    released_by_breakage_      = f.read_scalar<double>("released_by_breakage_J");
+    bonds_broke_               = f.read_scalar<std::uint8_t>("bonds_broke") != 0;
 
     SphereSet &s = spheres_;
     f.read("spheres/global_id", s.global_id);
@@ -464,6 +480,28 @@ namespace interlock::dem
                   c.member_offset.size() == c.mass.size() + 1,
                 ExcMessage("The contact lists in '" + path + "' do not match its " + std::to_string(n) +
                            " spheres: the file is damaged."));
+
+    f.read("bonds/laws", bond_laws_);
+    f.read("bonds/a", bonds_.a);
+    f.read("bonds/b", bonds_.b);
+    f.read("bonds/law", bonds_.law);
+    f.read("bonds/group", bonds_.group);
+    f.read("bonds/rib", bonds_.rib);
+    f.read("bonds/section", bonds_.section);
+    f.read("bonds/rest_length", bonds_.rest_length);
+    f.read("bonds/state", bonds_.state);
+    f.read("bonds/intact", bonds_.intact);
+    f.read("bonds/load", bonds_.load);
+    const std::size_t n_bonds = bonds_.a.size();
+    bool bonds_ok = bonds_.b.size() == n_bonds && bonds_.law.size() == n_bonds && bonds_.group.size() == n_bonds &&
+                    bonds_.rib.size() == n_bonds && bonds_.section.size() == n_bonds &&
+                    bonds_.rest_length.size() == n_bonds && bonds_.state.size() == n_bonds &&
+                    bonds_.intact.size() == n_bonds && bonds_.load.size() == n_bonds;
+    for (std::size_t k = 0; bonds_ok && k < n_bonds; ++k)
+      bonds_ok = bonds_.a[k] < n && bonds_.b[k] < n && bonds_.law[k] < bond_laws_.size();
+    AssertThrow(bonds_ok, ExcMessage("The bond arrays in '" + path + "' are inconsistent: the file is damaged."));
+    index_bonds();
+    index_moving_fixed();
 
     check_time_step();
     is_set_up_ = true;

@@ -94,10 +94,43 @@ namespace interlock::dem
   {
     critical_step_ = std::numeric_limits<double>::max();
     std::ostringstream origin;
+    // Bonds: per sphere the sums of its bonds' translational and rotational stiffnesses. A
+    // rotation θ of A about an axis across the bond bends it (k̄_n I) and shears it at the arm
+    // l_A (k̄_s A l_A²); about the bond axis it twists it (k̄_s J). √(m/Σk) is conservative for
+    // chains (the highest mode of a chain of springs k has ω = 2√(k/m), Σk = 2k).
+    std::vector<double> bond_k(bonds_.size() > 0 ? spheres_.size() : 0, 0.),
+      bond_k_rot(bond_k.size(), 0.);
+    for (std::size_t k = 0; k < bonds_.size(); ++k)
+    {
+      const ParallelBond &law = bond_laws_[bonds_.law[k]];
+      const BondSection  &sec = bonds_.section[k];
+      const double kn = law.normal_stiffness * sec.area + law.contact_normal_stiffness;
+      const double ks = law.shear_stiffness * sec.area + law.contact_shear_stiffness;
+      for (const std::uint32_t i : {bonds_.a[k], bonds_.b[k]})
+      {
+        const double ri  = spheres_.radius[i], rj = spheres_.radius[i == bonds_.a[k] ? bonds_.b[k] : bonds_.a[k]];
+        const double arm = bonds_.rest_length[k] * ri / (ri + rj);
+        bond_k[i] += std::max(kn, ks);
+        bond_k_rot[i] += std::max(law.normal_stiffness * sec.inertia + ks * arm * arm,
+                                  law.shear_stiffness * sec.polar);
+      }
+    }
     for (std::size_t i = 0; i < spheres_.size(); ++i)
     {
       if (spheres_.motion[i] != SphereSet::Motion::free)
         continue;
+      if (!bond_k.empty() && bond_k[i] > 0.)
+      {
+        const double dt_t = std::sqrt(spheres_.mass[i] / bond_k[i]);
+        const double dt_r = std::sqrt(1. / (spheres_.inv_inertia[i] * bond_k_rot[i]));
+        if (std::min(dt_t, dt_r) < critical_step_)
+        {
+          critical_step_ = std::min(dt_t, dt_r);
+          origin.str("");
+          origin << (dt_t <= dt_r ? "sqrt(m/k) of the bonds of sphere " : "sqrt(I/k_rot) of the bonds of sphere ")
+                 << spheres_.global_id[i];
+        }
+      }
       const unsigned int mat = spheres_.material[i];
       const double       m   = spheres_.mass[i];
       const double       r   = spheres_.radius[i];
@@ -202,6 +235,165 @@ namespace interlock::dem
     shapes_.push_back(shape);
     shape_bounding_radius_.push_back(shape.bounding_radius());
     return static_cast<std::uint32_t>(shapes_.size() - 1);
+  }
+
+  std::uint8_t Simulation::add_bond_law(const ParallelBond &law)
+  {
+    AssertThrow(bond_laws_.size() < 255, ExcMessage("At most 255 bond laws can be registered."));
+    bond_laws_.push_back({});
+    set_bond_law(static_cast<std::uint8_t>(bond_laws_.size() - 1), law);
+    return static_cast<std::uint8_t>(bond_laws_.size() - 1);
+  }
+
+  void Simulation::set_bond_law(const std::uint8_t index, const ParallelBond &law)
+  {
+    AssertThrow(index < bond_laws_.size(), ExcMessage("Bond law " + std::to_string(index) + " is not registered."));
+    auto non_negative = [](const double x, const std::string &entry) {
+      AssertThrow(x >= 0. && std::isfinite(x),
+                  ExcMessage("Bond/" + entry + " must be >= 0 and finite, got " + fmt(x) + "."));
+    };
+    auto positive = [](const double x, const std::string &entry) {
+      AssertThrow(x > 0. && !std::isnan(x),
+                  ExcMessage("Bond/" + entry + " must be > 0 (infinite: unbreakable), got " + fmt(x) + "."));
+    };
+    AssertThrow(law.radius_multiplier > 0. && std::isfinite(law.radius_multiplier),
+                ExcMessage("Bond/Radius multiplier must be > 0, got " + fmt(law.radius_multiplier) + "."));
+    non_negative(law.normal_stiffness, "Normal stiffness");
+    non_negative(law.shear_stiffness, "Shear stiffness");
+    non_negative(law.contact_normal_stiffness, "Contact bond normal stiffness");
+    non_negative(law.contact_shear_stiffness, "Contact bond shear stiffness");
+    positive(law.tensile_strength, "Tensile strength");
+    positive(law.shear_strength, "Shear strength");
+    positive(law.contact_normal_strength, "Contact bond normal strength");
+    positive(law.contact_shear_strength, "Contact bond shear strength");
+    AssertThrow(law.moment_contribution >= 0. && law.moment_contribution <= 1.,
+                ExcMessage("Bond/Moment contribution must lie in [0, 1], got " + fmt(law.moment_contribution) + "."));
+    AssertThrow(law.has_parallel_bond() || law.has_contact_bond(),
+                ExcMessage("A bond needs a stiffness: set Bond/Normal stiffness (parallel bond) or "
+                           "Bond/Contact bond normal stiffness (contact bond) > 0."));
+    bond_laws_[index] = law;
+    if (is_set_up_)
+      check_time_step();
+  }
+
+  std::size_t Simulation::add_bond(const std::size_t i, const std::size_t j, const std::uint8_t law,
+                                   const std::uint32_t group, const std::uint32_t rib)
+  {
+    AssertThrow(!is_set_up_, ExcMessage("Bonds must be added before Simulation::setup()."));
+    AssertThrow(i < spheres_.size() && j < spheres_.size() && i != j,
+                ExcMessage("A bond needs two different existing spheres, got local indices " +
+                           std::to_string(i) + " and " + std::to_string(j) + " of " +
+                           std::to_string(spheres_.size()) + "."));
+    AssertThrow(law < bond_laws_.size(),
+                ExcMessage("Bond law " + std::to_string(law) + " is not registered (add_bond_law())."));
+    AssertThrow(spheres_.motion[i] != SphereSet::Motion::clump_member &&
+                  spheres_.motion[j] != SphereSet::Motion::clump_member,
+                ExcMessage("Spheres " + std::to_string(spheres_.global_id[i]) + " and " +
+                           std::to_string(spheres_.global_id[j]) +
+                           ": clump members cannot be bonded (a clump is already rigid)."));
+    const double d = norm(spheres_.position[j] - spheres_.position[i]);
+    AssertThrow(d > 0., ExcMessage("Bonded spheres " + std::to_string(spheres_.global_id[i]) + " and " +
+                                   std::to_string(spheres_.global_id[j]) + " are at the same position."));
+    const std::uint8_t intact = (bond_laws_[law].has_parallel_bond() ? parallel_intact : 0) |
+                                (bond_laws_[law].has_contact_bond() ? contact_intact : 0);
+    bonds_.a.push_back(static_cast<std::uint32_t>(i));
+    bonds_.b.push_back(static_cast<std::uint32_t>(j));
+    bonds_.law.push_back(law);
+    bonds_.group.push_back(group);
+    bonds_.rib.push_back(rib);
+    bonds_.section.push_back(
+      BondSection::of(bond_laws_[law].radius_multiplier, spheres_.radius[i], spheres_.radius[j]));
+    bonds_.rest_length.push_back(d);
+    bonds_.state.push_back({});
+    bonds_.intact.push_back(intact);
+    bonds_.load.push_back({});
+    return bonds_.size() - 1;
+  }
+
+  void Simulation::index_bonds()
+  {
+    const std::size_t n = spheres_.size();
+    bond_offset_.assign(n + 1, 0);
+    bond_entry_.clear();
+    if (bonds_.size() == 0)
+      return;
+    for (std::size_t k = 0; k < bonds_.size(); ++k)
+      if (bonds_.intact[k])
+      {
+        ++bond_offset_[bonds_.a[k] + 1];
+        ++bond_offset_[bonds_.b[k] + 1];
+      }
+    for (std::size_t i = 0; i < n; ++i)
+      bond_offset_[i + 1] += bond_offset_[i];
+    bond_entry_.resize(bond_offset_.back());
+    std::vector<std::uint32_t> fill(bond_offset_.begin(), bond_offset_.end() - 1);
+    for (std::size_t k = 0; k < bonds_.size(); ++k)
+      if (bonds_.intact[k])
+      {
+        bond_entry_[fill[bonds_.a[k]]++] = static_cast<std::uint32_t>(2 * k);
+        bond_entry_[fill[bonds_.b[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
+      }
+  }
+
+  void Simulation::index_moving_fixed()
+  {
+    moving_fixed_.clear();
+    for (std::size_t i = 0; i < spheres_.size(); ++i)
+      if (spheres_.motion[i] == SphereSet::Motion::fixed && norm_square(spheres_.velocity[i]) > 0.)
+        moving_fixed_.push_back(static_cast<std::uint32_t>(i));
+  }
+
+  void Simulation::exclude_bonded_pairs(std::vector<std::uint32_t> &offset,
+                                        std::vector<std::uint32_t> &partner) const
+  {
+    if (bond_entry_.empty())
+      return;
+    std::size_t kept = 0, begin = 0;
+    for (std::size_t i = 0; i + 1 < offset.size(); ++i)
+    {
+      const std::size_t end = offset[i + 1];
+      for (std::size_t p = begin; p < end; ++p)
+      {
+        bool bonded = false;
+        for (std::uint32_t e = bond_offset_[i]; e < bond_offset_[i + 1] && !bonded; ++e)
+        {
+          const std::uint32_t k = bond_entry_[e] >> 1;
+          bonded = (bond_entry_[e] & 1u ? bonds_.a[k] : bonds_.b[k]) == partner[p];
+        }
+        if (!bonded)
+          partner[kept++] = partner[p];
+      }
+      begin         = end;
+      offset[i + 1] = static_cast<std::uint32_t>(kept);
+    }
+    partner.resize(kept);
+  }
+
+  void Simulation::compute_bond_loads(const bool increment)
+  {
+    const double dt       = settings_.time_step;
+    const long   n_bonds  = static_cast<long>(bonds_.size());
+    const Vec3  *x        = spheres_.position.data();
+    const Vec3  *v        = spheres_.velocity.data();
+    const Vec3  *omega    = spheres_.angular_velocity.data();
+    const double *r       = spheres_.radius.data();
+    double       released = 0.;
+    int          broke    = 0;
+#pragma omp parallel for schedule(static) reduction(+ : released) reduction(max : broke) if (n_bonds > settings_.min_spheres_for_threads)
+    for (long k = 0; k < n_bonds; ++k)
+    {
+      std::uint8_t &intact = bonds_.intact[k];
+      if (!intact)
+        continue;
+      const std::uint32_t i = bonds_.a[k], j = bonds_.b[k];
+      const std::uint8_t  before = intact;
+      bonds_.load[k] = bond_load(bond_laws_[bonds_.law[k]], bonds_.section[k], x[j] - x[i], r[i], r[j],
+                                 v[j] - v[i], omega[i], omega[j], bonds_.rest_length[k], dt, increment,
+                                 bonds_.state[k], intact, released);
+      broke = std::max(broke, static_cast<int>(intact != before));
+    }
+    released_by_breakage_ += released;
+    bonds_broke_ = bonds_broke_ || broke;
   }
 
   std::size_t Simulation::add_clump(const std::uint32_t shape_index, const double density,
@@ -426,6 +618,7 @@ namespace interlock::dem
       for (std::size_t k = 0; k < n; ++k)
         new_of_old[order[k]] = static_cast<std::uint32_t>(k);
       index_clump_members();
+      bonds_.renumber_spheres(new_of_old);
       search_.bin(spheres_.position, spheres_.radius, settings_.skin);
     }
 
@@ -468,6 +661,8 @@ namespace interlock::dem
     NeighborSearch::PairRows rows;
     search_.find_pairs(spheres_.position, spheres_.radius, rows,
                        clumps_.size() > 0 ? &spheres_.clump : nullptr);
+    index_bonds();
+    exclude_bonded_pairs(rows.offset, rows.partner);
     pair_offset_.swap(rows.offset);
     pair_partner_.swap(rows.partner);
     const std::size_t n_pairs = pair_partner_.size();
@@ -567,8 +762,11 @@ namespace interlock::dem
       wall_offset_[i + 1] = static_cast<std::uint32_t>(wall_index_.size());
     }
 
+    index_moving_fixed();
+
     spheres_.position_at_rebuild = spheres_.position;
     wall_travel_since_rebuild_   = 0.;
+    bonds_broke_                 = false;
     displacement_bound_          = 0.;
     ++n_rebuilds_;
   }
@@ -644,7 +842,14 @@ namespace interlock::dem
       }
     }
 
-    // Pass 2, per sphere: its pairs as owner, then as partner (a fixed order), wall contacts,
+    if (bonds_.size() > 0)
+      compute_bond_loads(kick != Kick::none);
+    const BondLoad      *bond_load_of = bonds_.load.data();
+    const std::uint32_t *bond_offset  = bond_offset_.data();
+    const std::uint32_t *bond_entry   = bond_entry_.data();
+    const bool           has_bonds    = !bond_entry_.empty();
+
+    // Pass 2, per sphere: its pairs as owner, then as partner (a fixed order), bonds, wall contacts,
     // gravity, local damping, then the kicks (and drift) of velocity Verlet. Reading the owner
     // rows again costs less than storing and reloading per-sphere sums (48 bytes each way).
     const Vec3   g            = settings_.gravity;
@@ -655,7 +860,8 @@ namespace interlock::dem
   reduction(max : bad, max_speed_sq) if (n_spheres > settings_.min_spheres_for_threads)
     for (long i = 0; i < n_spheres; ++i)
     {
-      Vec3 f = spheres_.mass[i] * g;
+      const SphereSet::Motion motion = spheres_.motion[i];
+      Vec3 f = motion == SphereSet::Motion::free ? spheres_.mass[i] * g : Vec3{};
       Vec3 nf;
       for (std::uint32_t p = pair_offset[i]; p < pair_offset[i + 1]; ++p)
         if (pair_active[p])
@@ -673,6 +879,21 @@ namespace interlock::dem
         nf += pair_force[p].n_cross_f;
       }
       Vec3 t = r[i] * nf;
+      if (has_bonds)
+        for (std::uint32_t e = bond_offset[i]; e < bond_offset[i + 1]; ++e)
+        {
+          const BondLoad &load = bond_load_of[bond_entry[e] >> 1];
+          if (bond_entry[e] & 1u)
+          {
+            f -= load.force_on_a;
+            t += load.torque_on_b;
+          }
+          else
+          {
+            f += load.force_on_a;
+            t += load.torque_on_a;
+          }
+        }
 
       for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
       {
@@ -707,7 +928,6 @@ namespace interlock::dem
         viscous += diss.viscous;
       }
 
-      const SphereSet::Motion motion = spheres_.motion[i];
       if (alpha > 0. && motion == SphereSet::Motion::free)
       {
         // PFC local damping (clumps: on the body, in integrate_clumps()): each component reduced by alpha |F_k| against the velocity.
@@ -721,10 +941,11 @@ namespace interlock::dem
         }
       }
 
-      if (kick != Kick::and_next_drift || motion == SphereSet::Motion::clump_member)
+      if (kick != Kick::and_next_drift || motion != SphereSet::Motion::free)
       {
         // Fused steps need not store the total: only the state between calls of run_steps()
-        // is observed (saves 48 bytes a sphere a step); clumps reduce their members' totals.
+        // is observed (saves 48 bytes a sphere a step); clumps reduce their members' totals,
+        // and a fixed sphere's total is its reaction (and its work on the system).
         force[i]  = f;
         torque[i] = t;
       }
@@ -735,9 +956,9 @@ namespace interlock::dem
         const double h = kick == Kick::and_next_drift ? dt : 0.5 * dt;
         v[i] += (h * inv_m[i]) * f;
         omega[i] += (h * inv_i[i]) * t;
-        if (kick == Kick::and_next_drift)
-          x[i] += dt * v[i];
       }
+      if (kick == Kick::and_next_drift && motion != SphereSet::Motion::clump_member)
+        x[i] += dt * v[i]; // a fixed sphere moves at its prescribed velocity
       // The speed bounds the displacement for the Verlet-skin test, and doubles as the check
       // for a non-finite state: a NaN or infinity in a force or torque reaches v or ω at once.
       const double speed_sq = norm_square(v[i]);
@@ -796,12 +1017,15 @@ namespace interlock::dem
     // First half kick and drift of the first step; later ones are fused into the force pass.
 #pragma omp parallel for schedule(static) if (n_spheres > settings_.min_spheres_for_threads)
     for (long i = 0; i < n_spheres; ++i)
+    {
       if (spheres_.motion[i] == SphereSet::Motion::free)
       {
         spheres_.velocity[i] += (0.5 * dt * spheres_.inv_mass[i]) * spheres_.force[i];
         spheres_.angular_velocity[i] += (0.5 * dt * spheres_.inv_inertia[i]) * spheres_.torque[i];
-        spheres_.position[i] += dt * spheres_.velocity[i];
       }
+      if (spheres_.motion[i] != SphereSet::Motion::clump_member)
+        spheres_.position[i] += dt * spheres_.velocity[i];
+    }
     double max_speed_sq = 0.;
     for (long i = 0; i < n_spheres; ++i)
       max_speed_sq = std::max(max_speed_sq, norm_square(spheres_.velocity[i]));
@@ -829,11 +1053,15 @@ namespace interlock::dem
         max_wall_speed = std::max(max_wall_speed, norm(w.velocity));
       }
       wall_travel_since_rebuild_ += max_wall_speed * dt;
+      for (const std::uint32_t i : moving_fixed_)
+        work_by_walls_ -= dot(spheres_.force[i], spheres_.velocity[i]) * dt;
 
       // Rebuild when a sphere may have used up half the skin: the running bound Σ max|v| Δt
       // costs nothing; only when it says so are the real displacements measured.
       const double half_skin = 0.5 * settings_.skin - wall_travel_since_rebuild_;
-      if (displacement_bound_ > half_skin)
+      if (bonds_broke_) // broken pairs become contact candidates
+        rebuild_neighbor_lists();
+      else if (displacement_bound_ > half_skin)
       {
         displacement_bound_ = max_displacement();
         if (displacement_bound_ > half_skin)
@@ -889,14 +1117,23 @@ namespace interlock::dem
   EnergyBalance Simulation::energies() const
   {
     EnergyBalance b;
+    // Free spheres only: members move with their clump, and fixed spheres' motion is
+    // prescribed (their work on the rest is booked with the walls').
     for (std::size_t i = 0; i < spheres_.size(); ++i)
-    {
-      const double m = spheres_.mass[i];
-      b.kinetic_translational += 0.5 * m * norm_square(spheres_.velocity[i]);
       if (spheres_.motion[i] == SphereSet::Motion::free)
+      {
+        const double m = spheres_.mass[i];
+        b.kinetic_translational += 0.5 * m * norm_square(spheres_.velocity[i]);
         b.kinetic_rotational += 0.5 / spheres_.inv_inertia[i] * norm_square(spheres_.angular_velocity[i]);
-      b.gravitational -= m * dot(settings_.gravity, spheres_.position[i]);
-    }
+        b.gravitational -= m * dot(settings_.gravity, spheres_.position[i]);
+      }
+    for (std::size_t k = 0; k < bonds_.size(); ++k)
+      if (bonds_.intact[k])
+        b.bond_elastic += bond_energy(bond_laws_[bonds_.law[k]], bonds_.section[k], bonds_.state[k],
+                                      norm(spheres_.position[bonds_.b[k]] - spheres_.position[bonds_.a[k]]) -
+                                        bonds_.rest_length[k],
+                                      bonds_.intact[k]);
+    b.released_by_breakage = released_by_breakage_;
     for (std::size_t c = 0; c < clumps_.size(); ++c)
     {
       b.kinetic_translational += 0.5 * clumps_.mass[c] * norm_square(clumps_.velocity[c]);
@@ -952,6 +1189,7 @@ namespace interlock::dem
     const std::size_t rows  = (pair_offset_.capacity() + partner_offset_.capacity() + wall_offset_.capacity()) *
                              sizeof(std::uint32_t);
     const std::size_t walls = wall_index_.capacity() * (sizeof(std::uint32_t) + 3 * sizeof(Vec3));
-    return spheres_.memory_consumption() + clumps_.memory_consumption() + pairs + rows + walls;
+    return spheres_.memory_consumption() + clumps_.memory_consumption() + bonds_.memory_consumption() +
+           pairs + rows + walls;
   }
 } // namespace interlock::dem

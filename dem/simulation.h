@@ -1,6 +1,7 @@
 #ifndef interlock_dem_simulation_h
 #define interlock_dem_simulation_h
 
+#include <dem/bond_set.h>
 #include <dem/clump.h>
 #include <dem/clump_set.h>
 #include <dem/contact_model.h>
@@ -46,13 +47,16 @@ namespace interlock::dem
     double dissipated_friction   = 0.;
     double dissipated_viscous    = 0.;
     double dissipated_local_damping = 0.;
+    double bond_elastic          = 0.; ///< springs of intact bonds
+    double released_by_breakage  = 0.; ///< elastic energy of bonds when they broke
+    /** by walls and by spheres held to a prescribed velocity */
     double work_by_walls         = 0.;
 
     double kinetic() const { return kinetic_translational + kinetic_rotational; }
     double total() const
     {
       return kinetic() + gravitational + elastic + dissipated_friction + dissipated_viscous +
-             dissipated_local_damping - work_by_walls;
+             dissipated_local_damping + bond_elastic + released_by_breakage - work_by_walls;
     }
   };
 
@@ -109,6 +113,30 @@ namespace interlock::dem
                           const Quaternion &orientation, std::uint64_t first_sphere_id,
                           const Vec3 &velocity = {}, const Vec3 &angular_velocity = {},
                           std::uint8_t material = 0);
+
+    /** Register bond parameters; returns their index for add_bond(). Throws naming a bad value. */
+    std::uint8_t add_bond_law(const ParallelBond &law);
+
+    /**
+     * Replace the parameters of bond law @p index (e.g. calibrated ones for a loaded specimen).
+     * Sections and history of existing bonds are kept.
+     */
+    void set_bond_law(std::uint8_t index, const ParallelBond &law);
+
+    const std::vector<ParallelBond> &bond_laws() const { return bond_laws_; }
+
+    /**
+     * Bond the free (or fixed) spheres with local indices @p i and @p j with law @p law, at
+     * their present distance as the rest length. @p group and @p rib label the bond for
+     * statistics (geogrid and rib number). Call before setup(). Returns the bond index.
+     */
+    std::size_t add_bond(std::size_t i, std::size_t j, std::uint8_t law, std::uint32_t group = 0,
+                         std::uint32_t rib = BondSet::no_rib);
+
+    const BondSet &bonds() const { return bonds_; }
+
+    /** Bonds of which at least one part broke since setup() or load_state(). */
+    std::size_t n_broken_bonds() const { return bonds_.size() - bonds_.n_intact(); }
 
     /**
      * Check the system (radii, masses, time step, initial overlaps), build the neighbour lists
@@ -186,6 +214,14 @@ namespace interlock::dem
                         Kick kick);
 
     void rebuild_neighbor_lists();
+    /** Rows of the bonds per sphere (bond_offset_, bond_entry_) from the bond set. */
+    void index_bonds();
+    /** The list of fixed spheres with a non-zero prescribed velocity. */
+    void index_moving_fixed();
+    /** Drop the pairs of intact bonds from the contact candidate rows. */
+    void exclude_bonded_pairs(std::vector<std::uint32_t> &offset, std::vector<std::uint32_t> &partner) const;
+    /** The bonds' loads for this step (history advanced unless @p increment is false). */
+    void compute_bond_loads(bool increment);
     /** Member rows of the clumps from the spheres' clump indices (after a re-sort). */
     void index_clump_members();
     /** Clumps after the member forces of this step: reduce them to each body, damp, kick and
@@ -227,6 +263,13 @@ namespace interlock::dem
     std::vector<std::uint32_t> wall_offset_, wall_index_;
     std::vector<Vec3>          wall_xi_, wall_force_, wall_point_;
     std::vector<ContactMemory> wall_memory_;
+    // Bonds, and per sphere its bonds: entry 2k for bond k seen from A, 2k + 1 from B.
+    std::vector<ParallelBond>  bond_laws_;
+    BondSet                    bonds_;
+    std::vector<std::uint32_t> bond_offset_, bond_entry_;
+    bool                       bonds_broke_ = false; ///< rebuild: broken pairs get contacts
+    /** Fixed spheres with a non-zero prescribed velocity (their work enters the balance). */
+    std::vector<std::uint32_t> moving_fixed_;
 
     double        time_ = 0.;
     std::uint64_t step_ = 0;
@@ -240,7 +283,7 @@ namespace interlock::dem
     bool          is_set_up_ = false;
 
     double dissipated_friction_ = 0., dissipated_viscous_ = 0., dissipated_local_ = 0.,
-           work_by_walls_ = 0.;
+           work_by_walls_ = 0., released_by_breakage_ = 0.;
   };
 } // namespace interlock::dem
 

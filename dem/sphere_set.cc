@@ -28,12 +28,12 @@ namespace interlock::dem
     return size() - 1;
   }
 
-  void SphereSet::fix(const std::size_t i)
+  void SphereSet::fix(const std::size_t i, const Vec3 &prescribed_velocity)
   {
     motion[i]           = Motion::fixed;
     inv_mass[i]         = 0.;
     inv_inertia[i]      = 0.;
-    velocity[i]         = {};
+    velocity[i]         = prescribed_velocity;
     angular_velocity[i] = {};
   }
 

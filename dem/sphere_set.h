@@ -14,12 +14,13 @@ namespace interlock::dem
    * what output, contact history hand-over and (later) MPI exchange use.
    *
    * A free sphere is its own body (body == global id). A clump member belongs to the body of its
-   * clump (body == the clump's global id) and moves with it; geogrids (a later issue) group free
-   * spheres by bonds.
+   * clump (body == the clump's global id) and moves with it; geogrids are free
+   * spheres joined by bonds (see BondSet).
    */
   struct SphereSet
   {
-    /** How a sphere moves: integrated on its own, held still, or carried by its clump. */
+    /** How a sphere moves: integrated on its own, held to a prescribed velocity (zero: still),
+     * or carried by its clump. */
     enum class Motion : std::uint8_t
     {
       free,
@@ -54,8 +55,11 @@ namespace interlock::dem
                     const Vec3 &velocity = {}, const Vec3 &angular_velocity = {},
                     std::uint8_t material = 0);
 
-    /** Hold sphere @p i fixed (zero velocity, infinite mass in contacts). */
-    void fix(std::size_t i);
+    /**
+     * Hold sphere @p i to the constant @p prescribed_velocity (m/s; zero: fixed in place): it
+     * is not integrated and has infinite mass in contacts and bonds; its force is the reaction.
+     */
+    void fix(std::size_t i, const Vec3 &prescribed_velocity = {});
 
     /** Make sphere @p i a member of clump @p clump_index (body @p body_id) of mass @p clump_mass
      * at @p offset in the clump's body frame. */

@@ -1,0 +1,312 @@
+// Parallel bonds (Potyondy & Cundall 2004): stiffnesses of two bonded spheres against k̄A, k̄I,
+// k̄J; a bonded chain as an Euler–Bernoulli cantilever; energy of a vibrating bonded beam;
+// breakage exactly at the strength in tension and in shear, and the ordinary contact after it;
+// saved bonds continue bit for bit. Formulas: ../shared/reference/verification.md.
+
+#include "test_helpers.h"
+
+#include <deal.II/base/exceptions.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+using namespace interlock::dem;
+using namespace interlock::dem::testing;
+
+namespace
+{
+  constexpr double radius  = 1e-3;  // m
+  constexpr double density = 800.;  // kg/m³ (the seed's geogrid density)
+
+  ParallelBond bond_law(const double kn = 1e12, const double ks = 4e11)
+  {
+    ParallelBond b;
+    b.radius_multiplier = 0.8;
+    b.normal_stiffness  = kn;
+    b.shear_stiffness   = ks;
+    return b;
+  }
+
+  ContactModel contact_model() { return ContactModel::linear(linear_spring(1e5, 5e4, 0.5), linear_spring(1e5, 5e4, 0.5)); }
+
+  /** Two touching spheres on x, bonded, both held; B gets the prescribed velocity and spin. */
+  struct Pair
+  {
+    Simulation sim;
+    double     dt;
+    explicit Pair(const ParallelBond &law, const double dt = 1e-7)
+      : sim(contact_model(), settings(dt))
+      , dt(dt)
+    {
+      sim.spheres().add(0, {0., 0., 0.}, radius, density);
+      sim.spheres().add(1, {2. * radius, 0., 0.}, radius, density);
+      sim.spheres().fix(0);
+      sim.spheres().fix(1);
+      sim.add_bond(0, 1, sim.add_bond_law(law));
+    }
+    /** Move B (and spin A, B) for @p n steps from the set-up state. */
+    void drive(const Vec3 &v_b, const Vec3 &omega_a, const Vec3 &omega_b, const int n)
+    {
+      sim.setup();
+      sim.spheres().velocity[1]         = v_b;
+      sim.spheres().angular_velocity[0] = omega_a;
+      sim.spheres().angular_velocity[1] = omega_b;
+      sim.run_steps(n);
+    }
+    const Vec3 &force_on_a() { return sim.spheres().force[0]; }
+    const Vec3 &torque_on_a() { return sim.spheres().torque[0]; }
+  };
+} // namespace
+
+// Each mode of deformation against its closed-form stiffness. Imposed motions of 1e-3 of the
+// radius (rotations of 1e-3 rad) keep the geometric (second-order) terms below 1e-5, far
+// inside the 0.5 % of the issue; what is left is round-off.
+TEST(ParallelBond, StiffnessesOfTwoBondedSpheres)
+{
+  const ParallelBond law = bond_law();
+  const BondSection  s   = BondSection::of(law.radius_multiplier, radius, radius);
+  const int          n   = 100;
+  const double       dt  = 1e-7;
+  const double       u   = 1e-6; // m, total imposed displacement
+  const double       th  = 1e-3; // rad, total imposed rotation
+
+  {
+    Pair p(law, dt);
+    p.drive({u / (n * dt), 0., 0.}, {}, {}, n);
+    const double k = p.force_on_a().x / u;
+    std::printf("axial   k = %.5g N/m, k_n A = %.5g\n", k, law.normal_stiffness * s.area);
+    EXPECT_LT(rel(k, law.normal_stiffness * s.area), 5e-3);
+  }
+  {
+    // Pure shear: B slides along y without turning (no relative rotation: no bending).
+    Pair p(law, dt);
+    p.drive({0., u / (n * dt), 0.}, {}, {}, n);
+    const double k = p.force_on_a().y / u;
+    std::printf("shear   k = %.5g N/m, k_s A = %.5g\n", k, law.shear_stiffness * s.area);
+    EXPECT_LT(rel(k, law.shear_stiffness * s.area), 5e-3);
+  }
+  {
+    Pair p(law, dt);
+    p.drive({}, {}, {th / (n * dt), 0., 0.}, n);
+    const double k = p.torque_on_a().x / th;
+    std::printf("twist   k = %.5g N m/rad, k_s J = %.5g\n", k, law.shear_stiffness * s.polar);
+    EXPECT_LT(rel(k, law.shear_stiffness * s.polar), 5e-3);
+  }
+  {
+    // Pure bending: equal and opposite turns about z leave the bond point in place.
+    Pair p(law, dt);
+    const double w = 0.5 * th / (n * dt);
+    p.drive({}, {0., 0., -w}, {0., 0., w}, n);
+    const double k = p.torque_on_a().z / th;
+    std::printf("bending k = %.5g N m/rad, k_n I = %.5g\n", k, law.normal_stiffness * s.inertia);
+    EXPECT_LT(rel(k, law.normal_stiffness * s.inertia), 5e-3);
+    EXPECT_LT(std::abs(p.force_on_a().y), 1e-9 * law.normal_stiffness * s.area * u); // no shear
+  }
+}
+
+namespace
+{
+  /** A straight chain of @p n_bonds + 1 equal touching spheres along x, sphere 0 held. */
+  void build_chain(Simulation &sim, const unsigned int n_bonds, const ParallelBond &law)
+  {
+    const std::uint8_t l = sim.add_bond_law(law);
+    for (unsigned int k = 0; k <= n_bonds; ++k)
+      sim.spheres().add(k, {2. * radius * k, 0., 0.}, radius, density);
+    sim.spheres().fix(0);
+    for (unsigned int k = 0; k < n_bonds; ++k)
+      sim.add_bond(k, k + 1, l, 0, 0);
+  }
+} // namespace
+
+// A chain under its own weight is a cantilever with nodal loads P = m g at x_k = k L; with
+// E I = k̄_n I L (verification.md) Euler–Bernoulli superposes w(ℓ) = Σ P x_k² (3ℓ − x_k)/(6 EI).
+// 2 %: the issue's bound. The chain differs from the beam by its discrete kinks (≈ 1/(4N²),
+// 0.06 % at N = 20) and shear compliance (3 k̄_n R̄²/(4 k̄_s ℓ²), 0.03 %); the rest is
+// how far local damping has brought it to rest.
+TEST(ParallelBond, CantileverTipDeflectionMatchesEulerBernoulli)
+{
+  const unsigned int n_bonds = 20;
+  const ParallelBond law     = bond_law(1e11, 4e10);
+  Simulation         probe(contact_model(), settings(1e-9));
+  build_chain(probe, n_bonds, law);
+  probe.setup();
+  SimulationSettings set = settings(0.25 * probe.critical_time_step(), {0., 0., -9.81});
+  set.local_damping      = 0.7;
+  Simulation run(contact_model(), set);
+  build_chain(run, n_bonds, law);
+  run.setup();
+
+  const BondSection s  = BondSection::of(law.radius_multiplier, radius, radius);
+  const double      L  = 2. * radius, ell = n_bonds * L;
+  const double      EI = law.normal_stiffness * s.inertia * L;
+  const double      P  = sphere_mass(radius, density) * 9.81;
+  double            w_exact = 0.;
+  for (unsigned int k = 1; k <= n_bonds; ++k)
+    w_exact += P * (k * L) * (k * L) * (3. * ell - k * L) / (6. * EI);
+
+  // Run until the tip has settled: successive checks agree to 1e-5.
+  double w = 0., w_before = 1.;
+  for (int round = 0; round < 400 && std::abs(w - w_before) > 1e-5 * std::abs(w); ++round)
+  {
+    w_before = w;
+    run.run_steps(5000);
+    w = 0.;
+    for (std::size_t i = 0; i < run.spheres().size(); ++i)
+      if (run.spheres().global_id[i] == n_bonds)
+        w = -run.spheres().position[i].z;
+  }
+  std::printf("cantilever: tip deflection %.5g m, Euler-Bernoulli %.5g m (%.3f %%), w/l = %.2g\n", w,
+              w_exact, 100. * (w / w_exact - 1.), w / ell);
+  EXPECT_LT(rel(w, w_exact), 0.02);
+  EXPECT_LT(w / ell, 0.01); // small deflection: the linear theory applies
+}
+
+// Undamped free vibration of the cantilever (started with the velocity of its static shape):
+// kinetic plus bond energy stays within 1e-4 of its start over 1e5 steps. Velocity Verlet keeps
+// a shadow energy; the energy read at full steps oscillates by O((ω Δt)²) about it and does not
+// drift.
+TEST(ParallelBond, VibratingBeamConservesEnergy)
+{
+  const unsigned int n_bonds = 10;
+  const ParallelBond law     = bond_law();
+  Simulation probe(contact_model(), settings(1e-9));
+  build_chain(probe, n_bonds, law);
+  probe.setup();
+  Simulation sim(contact_model(), settings(0.1 * probe.critical_time_step()));
+  build_chain(sim, n_bonds, law);
+  const double ell = 2. * radius * n_bonds;
+  for (std::size_t i = 1; i < sim.spheres().size(); ++i)
+  {
+    const double xi = sim.spheres().position[i].x / ell;
+    sim.spheres().velocity[i] = {0., 0., 0.01 * xi * xi};
+  }
+  sim.setup();
+  auto mechanical = [&]() {
+    const EnergyBalance e = sim.energies();
+    return e.kinetic() + e.bond_elastic;
+  };
+  const double e0    = mechanical();
+  double       worst = 0.;
+  for (int k = 0; k < 100; ++k)
+  {
+    sim.run_steps(1000);
+    worst = std::max(worst, std::abs(mechanical() - e0) / e0);
+  }
+  std::printf("vibrating beam: largest |E - E0|/E0 over 1e5 steps = %.2g, bond energy now %.3g J\n", worst,
+              sim.energies().bond_elastic);
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_GT(sim.energies().bond_elastic, 1e-3 * e0); // it did vibrate
+}
+
+// Breakage: B pulled (or slid) at a constant speed; the bond must break at the first step at
+// which the stress reaches the strength: the imposed displacement at breakage lies within one
+// step's increment above strength / stiffness per area (σ̄ = k̄_n Δd, τ̄ = k̄_s Δs).
+TEST(ParallelBond, BreaksWhenStressReachesStrength)
+{
+  for (const bool tension : {true, false})
+  {
+    ParallelBond law = bond_law();
+    law.moment_contribution = 0.;
+    if (tension)
+      law.tensile_strength = 2e6; // Pa
+    else
+      law.shear_strength = 2e6;
+    const double stiffness = tension ? law.normal_stiffness : law.shear_stiffness;
+    const double u_break   = (tension ? law.tensile_strength : law.shear_strength) / stiffness;
+    const double dt = 1e-7, v = 1e-3 * u_break / dt; // 1000 steps to breakage
+    Pair         p(law, dt);
+    p.sim.setup();
+    p.sim.spheres().velocity[1] = tension ? Vec3{v, 0., 0.} : Vec3{0., v, 0.};
+    int step = 0;
+    while (p.sim.n_broken_bonds() == 0 && step < 2000)
+    {
+      p.sim.run_steps(1);
+      ++step;
+    }
+    const double u = step * v * dt;
+    std::printf("%s: broke at imposed displacement %.6g m, strength/stiffness %.6g m\n",
+                tension ? "tension" : "shear", u, u_break);
+    EXPECT_GE(u, u_break * (1. - 1e-9));
+    EXPECT_LT(u, u_break + v * dt * (1. + 1e-9));
+    EXPECT_EQ(norm(p.force_on_a()), 0.);                       // the bond no longer pulls
+    EXPECT_GT(p.sim.energies().released_by_breakage, 0.);       // its energy is booked
+  }
+}
+
+// After breakage the pair is an ordinary contact: pushed back into overlap δ, the force is the
+// contact law's k_n δ (1e-9: one linear spring, round-off).
+TEST(ParallelBond, BrokenBondBecomesOrdinaryContact)
+{
+  ParallelBond law     = bond_law();
+  law.tensile_strength = 1e5;
+  const double dt = 1e-7, v = 1e-2;
+  Pair         p(law, dt);
+  p.sim.setup();
+  p.sim.spheres().velocity[1] = {v, 0., 0.};
+  p.sim.run_steps(200); // breaks after k̄_n Δd = 1e5 Pa, Δd = 0.1 µm, 100 steps
+  ASSERT_EQ(p.sim.n_broken_bonds(), 1u);
+  p.sim.spheres().velocity[1] = {-v, 0., 0.};
+  p.sim.run_steps(300); // 0.1 µm into overlap
+  const double overlap = 2. * radius - norm(p.sim.spheres().position[1] - p.sim.spheres().position[0]);
+  ASSERT_GT(overlap, 0.);
+  const double kn = contact_model().linear_sphere[0].normal_stiffness;
+  EXPECT_LT(rel(-p.force_on_a().x, kn * overlap), 1e-9);
+}
+
+// Bond state is part of a saved state: a vibrating chain saved and loaded continues bit for bit.
+TEST(ParallelBond, SavedBondsContinueBitwise)
+{
+  auto make = [](Simulation &sim) {
+    build_chain(sim, 8, bond_law());
+    for (std::size_t i = 1; i < sim.spheres().size(); ++i)
+      sim.spheres().velocity[i] = {0., 1e-3 * i, 2e-3 * i};
+  };
+  const std::string path = (std::filesystem::temp_directory_path() / "interlock_bond_state.h5").string();
+  Simulation        a(contact_model(), settings(2e-8));
+  make(a);
+  a.setup();
+  a.run_steps(500);
+  a.save_state(path);
+  a.run_steps(500);
+
+  Simulation b(contact_model(), settings(2e-8));
+  b.load_state(path);
+  b.run_steps(500);
+  std::filesystem::remove(path);
+  ASSERT_EQ(a.bonds().size(), b.bonds().size());
+  for (std::size_t i = 0; i < a.spheres().size(); ++i)
+  {
+    EXPECT_EQ(a.spheres().position[i].z, b.spheres().position[i].z);
+    EXPECT_EQ(a.spheres().angular_velocity[i].y, b.spheres().angular_velocity[i].y);
+  }
+  for (std::size_t k = 0; k < a.bonds().size(); ++k)
+    EXPECT_EQ(a.bonds().state[k].bending_moment.y, b.bonds().state[k].bending_moment.y);
+}
+
+// User errors name the entry.
+TEST(ParallelBond, BadParametersAreRejected)
+{
+  Simulation   sim(contact_model(), settings(1e-7));
+  ParallelBond law = bond_law();
+  law.radius_multiplier = 0.;
+  try
+  {
+    sim.add_bond_law(law);
+    ADD_FAILURE() << "a zero radius multiplier was accepted";
+  }
+  catch (const std::exception &e)
+  {
+    EXPECT_NE(std::string(e.what()).find("Bond/Radius multiplier"), std::string::npos);
+  }
+  law                     = bond_law();
+  law.moment_contribution = 1.5;
+  EXPECT_THROW(sim.add_bond_law(law), dealii::ExceptionBase);
+  law = ParallelBond{};
+  EXPECT_THROW(sim.add_bond_law(law), dealii::ExceptionBase); // no stiffness at all
+  sim.spheres().add(0, {}, radius, density);
+  const std::uint8_t l = sim.add_bond_law(bond_law());
+  EXPECT_THROW(sim.add_bond(0, 0, l), dealii::ExceptionBase);
+  EXPECT_THROW(sim.add_bond(0, 5, l), dealii::ExceptionBase);
+}
