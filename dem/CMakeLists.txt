@@ -13,7 +13,9 @@ add_library(interlock_dem STATIC
   simulation.cc
   sphere_set.cc
   checkpoint.cc
+  bond_statistics.cc
   clump.cc
+  geogrid.cc
   specimen.cc
   specimen_scenario.cc
   wall.cc

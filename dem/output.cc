@@ -1,5 +1,7 @@
 #include <dem/output.h>
 
+#include <dem/bond_statistics.h>
+
 #include <deal.II/base/exceptions.h>
 
 #include <cstdint>
@@ -51,6 +53,8 @@ namespace interlock::dem
     const char *vtk_type<std::int64_t>() { return "Int64"; }
     template <>
     const char *vtk_type<std::uint8_t>() { return "UInt8"; }
+    template <>
+    const char *vtk_type<std::uint32_t>() { return "UInt32"; }
 
     template <typename T>
     void data_array(std::ostream &out, const std::string &name, const std::vector<T> &values,
@@ -165,6 +169,57 @@ namespace interlock::dem
     out << "      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
   }
 
+  void write_bonds_vtu(const std::string &path, const Simulation &simulation)
+  {
+    const BondSet                &bonds   = simulation.bonds();
+    const auto                   &x       = simulation.spheres().position;
+    const std::vector<BondReport> reports = bond_reports(simulation);
+    const std::size_t             n       = bonds.size();
+    std::vector<Vec3>             points(2 * n);
+    std::vector<std::int64_t>     connectivity(2 * n), offsets(n);
+    std::vector<std::uint8_t>     types(n, 3), broken(n); // VTK_LINE
+    std::vector<double> normal(n), shear(n), twist(n), bend(n), tensile(n), shear_ratio(n), strain(n);
+    for (std::size_t k = 0; k < n; ++k)
+    {
+      points[2 * k]       = x[bonds.a[k]];
+      points[2 * k + 1]   = x[bonds.b[k]];
+      connectivity[2 * k] = static_cast<std::int64_t>(2 * k);
+      connectivity[2 * k + 1] = static_cast<std::int64_t>(2 * k + 1);
+      offsets[k]          = static_cast<std::int64_t>(2 * k + 2);
+      broken[k]           = bonds.intact[k] == 0;
+      normal[k]           = reports[k].normal_force;
+      shear[k]            = reports[k].shear_force;
+      twist[k]            = reports[k].twisting_moment;
+      bend[k]             = reports[k].bending_moment;
+      tensile[k]          = reports[k].tensile_ratio;
+      shear_ratio[k]      = reports[k].shear_ratio;
+      strain[k]           = reports[k].strain;
+    }
+    std::ofstream out = open(path);
+    out << "<?xml version=\"1.0\"?>\n"
+        << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt32\">\n"
+        << "  <UnstructuredGrid>\n"
+        << "    <Piece NumberOfPoints=\"" << 2 * n << "\" NumberOfCells=\"" << n << "\">\n"
+        << "      <Points>\n";
+    data_array(out, "position", flatten(points), 3);
+    out << "      </Points>\n      <Cells>\n";
+    data_array(out, "connectivity", connectivity, 1);
+    data_array(out, "offsets", offsets, 1);
+    data_array(out, "types", types, 1);
+    out << "      </Cells>\n      <CellData Scalars=\"normal_force\">\n";
+    data_array(out, "normal_force", normal, 1);
+    data_array(out, "shear_force", shear, 1);
+    data_array(out, "twisting_moment", twist, 1);
+    data_array(out, "bending_moment", bend, 1);
+    data_array(out, "tensile_stress_ratio", tensile, 1);
+    data_array(out, "shear_stress_ratio", shear_ratio, 1);
+    data_array(out, "strain", strain, 1);
+    data_array(out, "broken", broken, 1);
+    data_array(out, "group", bonds.group, 1);
+    data_array(out, "rib", bonds.rib, 1);
+    out << "      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+  }
+
   void write_pvd(const std::string &path, const std::vector<std::pair<double, std::string>> &files)
   {
     std::ofstream out = open(path);
@@ -191,11 +246,21 @@ namespace interlock::dem
     wall_files_.emplace_back(simulation.time(), basename(walls));
     write_pvd(directory_ + "/particles.pvd", particle_files_);
     write_pvd(directory_ + "/walls.pvd", wall_files_);
+    if (simulation.bonds().size() > 0)
+    {
+      const std::string bonds = directory_ + "/bonds_" + tag + ".vtu";
+      write_bonds_vtu(bonds, simulation);
+      bond_files_.emplace_back(simulation.time(), basename(bonds));
+      write_pvd(directory_ + "/bonds.pvd", bond_files_);
+    }
   }
 
   std::vector<std::string> VtuSeriesWriter::series_files() const
   {
-    return {directory_ + "/particles.pvd", directory_ + "/walls.pvd"};
+    std::vector<std::string> files{directory_ + "/particles.pvd", directory_ + "/walls.pvd"};
+    if (!bond_files_.empty())
+      files.push_back(directory_ + "/bonds.pvd");
+    return files;
   }
 
   CsvSeries::CsvSeries(const std::string &path, const std::vector<std::string> &columns)

@@ -12,7 +12,7 @@ namespace interlock::dem
 {
   /**
    * Writes the particle and wall state as VTK XML unstructured grids (.vtu, base64 binary) and
-   * keeps a ParaView time series (.pvd) for each. Open `particles.pvd` in ParaView and apply a
+   * keeps a ParaView time series (.pvd) for each (bonds too, when there are any). Open `particles.pvd` in ParaView and apply a
    * Glyph filter (sphere, scale by "radius", factor 2) to see the spheres.
    */
   class VtuSeriesWriter
@@ -30,7 +30,7 @@ namespace interlock::dem
   private:
     std::string                             directory_;
     unsigned int                            index_ = 0;
-    std::vector<std::pair<double, std::string>> particle_files_, wall_files_;
+    std::vector<std::pair<double, std::string>> particle_files_, wall_files_, bond_files_;
   };
 
   /** Write a .pvd collection of (time, file) pairs. */
@@ -38,6 +38,14 @@ namespace interlock::dem
 
   /** Write the spheres of @p simulation as a .vtu. */
   void write_particles_vtu(const std::string &path, const Simulation &simulation);
+
+  /**
+   * Write the bonds of @p simulation as a .vtu of lines between the bonded sphere centres, with
+   * cell data normal_force (N, tension positive), shear_force, twisting_moment, bending_moment,
+   * tensile_stress_ratio and shear_stress_ratio (stress over strength), strain, broken, group
+   * and rib.
+   */
+  void write_bonds_vtu(const std::string &path, const Simulation &simulation);
 
   /** Write the walls of @p simulation as a .vtu (polygons, with force per wall). */
   void write_walls_vtu(const std::string &path, const Simulation &simulation);
