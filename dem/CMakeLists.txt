@@ -16,6 +16,7 @@ add_library(interlock_dem STATIC
   bond_statistics.cc
   clump.cc
   geogrid.cc
+  geogrid_model.cc
   specimen.cc
   specimen_scenario.cc
   wall.cc
