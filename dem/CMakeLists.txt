@@ -17,6 +17,7 @@ add_library(interlock_dem STATIC
   clump.cc
   geogrid.cc
   geogrid_model.cc
+  geogrid_tensile.cc
   specimen.cc
   specimen_scenario.cc
   wall.cc

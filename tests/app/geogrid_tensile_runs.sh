@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# The geogrid tensile scenario as CI runs it: a short calibration converges to the target
+# stiffness, writes the curve, the fitted Bond subsection (which parses as input) and the
+# snapshots, and plots; bad input fails naming the entry, with FAILED.txt and no summary.
+#   geogrid_tensile_runs.sh INTERLOCK_EXECUTABLE REPOSITORY_ROOT
+set -u
+exe=$1
+root=$2
+here=$(cd "$(dirname "$0")" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+check() { # NAME CONDITION-COMMAND...
+  local name=$1; shift
+  if "$@"; then passed=$((passed + 1)); echo "PASS $name"; else failed=$((failed + 1)); echo "FAIL $name"; fi
+}
+make_prm() { # OUT-DIR [sed expression] -> prm path
+  sed -e "s|OUT|$work/$1|" ${2:+-e "$2"} "$here/tensile_short.prm" > "$work/$1.prm"
+  echo "$work/$1.prm"
+}
+
+prm=$(make_prm ok)
+check "--check accepts the tensile input" "$exe" --check "$prm"
+"$exe" "$prm" > "$work/ok.log" 2>&1
+rc=$?
+check "short calibration exits 0" test $rc -eq 0
+for f in summary.txt tensile.csv calibrated_bond.prm calibration.csv used_parameters.prm bonds.pvd particles.pvd; do
+  check "short calibration wrote $f" test -s "$work/ok/$f"
+done
+check "no FAILED.txt after success" test ! -e "$work/ok/FAILED.txt"
+check "calibration converged" grep -q "converged: stiffness" "$work/ok/summary.txt"
+# 2.5 kN/m at 1 %, 5.0 at 2 %: the line through the origin is 250 kN/m; the calibrated strip
+# must be within 1 % of it at both points (the convergence criterion).
+check "calibrated strip within 1 % of both targets" awk -F, \
+  '/^[0-9]/ { e = $4 < 0 ? -$4 : $4; if (e > 0.01) bad = 1; n++ } END { exit bad || n != 2 }' "$work/ok/calibration.csv"
+check "quasi-static (kinetic/bond energy below 0.01)" \
+  awk '/quasi-static check/ { r = $NF + 0; found = 1 } END { exit !(found && r < 0.01) }' "$work/ok/summary.txt"
+sed -e "s|OUT|$work/again|" "$here/tensile_short.prm" | sed '/^subsection Bond$/,/^end$/d' > "$work/again.prm"
+cat "$work/ok/calibrated_bond.prm" >> "$work/again.prm"
+check "calibrated_bond.prm is valid input" "$exe" --check "$work/again.prm"
+check "bond snapshot has the bond fields" grep -q "tensile_stress_ratio" "$work/ok/bonds_00000.vtu"
+if /usr/bin/python3 -c "import matplotlib" 2> /dev/null; then
+  /usr/bin/python3 "$root/examples/geogrid_tensile/plot_tensile.py" "$work/ok" > /dev/null
+  check "plot_tensile.py writes a PNG" bash -c "head -c 4 '$work/ok/tensile.png' | od -c | grep -q 'P   N   G'"
+fi
+
+prm=$(make_prm badcurve "s|0.01:2.5, 0.02:5.0|0.01-2.5|")
+"$exe" "$prm" > "$work/badcurve.log" 2>&1
+rc=$?
+check "malformed target curve exits non-zero" test $rc -ne 0
+check "malformed target curve names the entry" grep -q "Tensile test/Target curve" "$work/badcurve.log"
+
+prm=$(make_prm badgrid "s|set Preset = BG1|set Preset = custom\n  set Rib width = 0|")
+"$exe" "$prm" > "$work/badgrid.log" 2>&1
+rc=$?
+check "zero rib width exits non-zero" test $rc -ne 0
+check "zero rib width names the entry" grep -q "Geogrid/Rib width" "$work/badgrid.log"
+
+prm=$(make_prm tiny "s|set Width = 80|set Width = 10|")
+"$exe" "$prm" > "$work/tiny.log" 2>&1
+rc=$?
+check "a strip without ribs exits non-zero" test $rc -ne 0
+check "a strip without ribs leaves FAILED.txt and no summary" \
+  bash -c "test -e '$work/tiny/FAILED.txt' && test ! -e '$work/tiny/summary.txt'"
+
+echo "geogrid tensile: $passed passed, $failed failed"
+test $failed -eq 0
