@@ -42,7 +42,8 @@ function(interlock_setup_target target)
   deal_ii_setup_target(${target} RELEASE)
   target_compile_options(${target} PRIVATE ${INTERLOCK_WARNINGS})
   if(CMAKE_BUILD_TYPE STREQUAL "Release")
-    # -fno-math-errno: sqrt becomes one instruction (no errno branch); nothing here reads errno.
+    # Not -fno-math-errno: it lets GCC vectorise log/cos through libmvec, whose last-bit
+    # results differ from the scalar ones and change the generated shape templates.
     target_compile_options(${target} PRIVATE -O3)
     if(INTERLOCK_NATIVE AND INTERLOCK_HAS_MARCH_NATIVE)
       target_compile_options(${target} PRIVATE -march=native)

@@ -9,3 +9,6 @@ target_compile_definitions(clump_pack_bench PRIVATE INTERLOCK_SOURCE_DIR="${PROJ
 add_executable(fem_static_bench fem_static.cc)
 target_link_libraries(fem_static_bench interlock_fem)
 interlock_setup_target(fem_static_bench)
+add_executable(bond_cost_bench bond_cost.cc)
+target_link_libraries(bond_cost_bench interlock_dem)
+interlock_setup_target(bond_cost_bench)

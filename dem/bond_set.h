@@ -26,6 +26,7 @@ namespace interlock::dem
     std::vector<std::uint32_t> group;
     std::vector<std::uint32_t> rib;
     std::vector<BondSection>   section;
+    std::vector<BondCoefficients> coefficients; ///< from law and section (not saved: recomputed)
     std::vector<double>        rest_length; ///< centre distance at bonding (m)
     std::vector<BondState>     state;
     std::vector<std::uint8_t>  intact;      ///< BondIntact flags
@@ -54,7 +55,7 @@ namespace interlock::dem
     std::size_t memory_consumption() const
     {
       return a.capacity() * (4 * sizeof(std::uint32_t) + 2 * sizeof(std::uint8_t) + sizeof(BondSection) +
-                             sizeof(double) + sizeof(BondState) + sizeof(BondLoad));
+                             sizeof(BondCoefficients) + sizeof(double) + sizeof(BondState) + sizeof(BondLoad));
     }
   };
 } // namespace interlock::dem

@@ -59,6 +59,41 @@ namespace interlock::dem
     }
   };
 
+  /**
+   * What the time loop needs of a bond, computed once from its law and section (the loop then
+   * reads one record per bond): stiffnesses, the split of the centre distance, and the stress
+   * factors of the strength checks (0 where a strength is infinite: no check).
+   */
+  struct BondCoefficients
+  {
+    double kn_area, ks_area, ks_polar, kn_inertia; ///< k̄_n A, k̄_s A (N/m), k̄_s J, k̄_n I (N m/rad)
+    double contact_kn, contact_ks;                 ///< contact bond springs (N/m)
+    double arm_a;                                  ///< R_A / (R_A + R_B)
+    double inv_area, bend_factor, twist_factor;    ///< 1/A, β R̄/I, β R̄/J (SI)
+    double tensile_strength, shear_strength;       ///< Pa; infinite: never breaks
+    double contact_normal_strength, contact_shear_strength; ///< N; infinite: never breaks
+
+    static BondCoefficients of(const ParallelBond &law, const BondSection &s, const double ra, const double rb)
+    {
+      BondCoefficients c;
+      c.kn_area      = law.normal_stiffness * s.area;
+      c.ks_area      = law.shear_stiffness * s.area;
+      c.ks_polar     = law.shear_stiffness * s.polar;
+      c.kn_inertia   = law.normal_stiffness * s.inertia;
+      c.contact_kn   = law.contact_normal_stiffness;
+      c.contact_ks   = law.contact_shear_stiffness;
+      c.arm_a        = ra / (ra + rb);
+      c.inv_area     = 1. / s.area;
+      c.bend_factor  = law.moment_contribution * s.radius / s.inertia;
+      c.twist_factor = law.moment_contribution * s.radius / s.polar;
+      c.tensile_strength        = law.tensile_strength;
+      c.shear_strength          = law.shear_strength;
+      c.contact_normal_strength = law.contact_normal_strength;
+      c.contact_shear_strength  = law.contact_shear_strength;
+      return c;
+    }
+  };
+
   /** What a bond holds: bit flags of its intact parts. */
   enum BondIntact : std::uint8_t
   {
@@ -69,11 +104,13 @@ namespace interlock::dem
   /**
    * The state a bond carries between steps. The normal forces follow from the stretch
    * d − d₀ directly (the sum of PFC's normal increments, without its drift); the shear forces
-   * and moments are incremental, rotated rigidly onto the current bond plane each step.
-   * All vectors act on sphere A (B gets the reactions).
+   * and moments are incremental, turned each step with the bond axis (by the smallest rotation
+   * taking last step's normal onto this step's, which keeps their length). All vectors act on
+   * sphere A (B gets the reactions).
    */
   struct BondState
   {
+    Vec3   normal;              ///< unit, A → B, at the last step
     Vec3   shear_force;         ///< parallel bond, N
     Vec3   bending_moment;      ///< parallel bond, N m
     double twisting_moment = 0.; ///< parallel bond, about the normal n (A → B), N m
@@ -96,16 +133,14 @@ namespace interlock::dem
     double tensile_stress, shear_stress; ///< σ̄, τ̄ of the parallel bond (Pa)
   };
 
-  /** Rotate @p v rigidly onto the plane normal to the unit @p n, keeping its length. */
-  inline void rotate_onto_plane(Vec3 &v, const Vec3 &n)
+  /**
+   * The smallest rotation taking the unit @p from onto the unit @p to, applied to @p v ⊥ from:
+   * R v = v − ((to·v)/(1 + from·to)) (from + to). Exact, length-preserving, no square root;
+   * @p inv_one_plus_c = 1/(1 + from·to) is shared by the vectors of one bond.
+   */
+  inline void turn_with_axis(Vec3 &v, const Vec3 &from_plus_to, const Vec3 &to, const double inv_one_plus_c)
   {
-    const double old_sq = norm_square(v);
-    if (old_sq == 0.)
-      return;
-    v -= dot(v, n) * n;
-    const double new_sq = norm_square(v);
-    if (new_sq > 0.)
-      v *= std::sqrt(old_sq / new_sq);
+    v -= (dot(to, v) * inv_one_plus_c) * from_plus_to;
   }
 
   /**
@@ -152,87 +187,124 @@ namespace interlock::dem
            ((intact & contact_intact) ? contact_part_energy(law, state, stretch) : 0.);
   }
 
+  /** Bit flags of the parts that reach their strength in bond_step(). */
+  enum BondBreak : int
+  {
+    parallel_breaks = 1,
+    contact_breaks  = 2
+  };
+
   /**
-   * Advance one bond by a step and return its load.
+   * Advance one bond by a step (history only if @p Increment) and store its load; return
+   * which parts reach their strength (BondBreak flags), leaving them for break_bond_parts().
+   * Branch-free, so that the loop over bonds vectorises: a broken part has zero coefficients
+   * and infinite strengths (see break_bond_parts()) and drops out by arithmetic.
    *
    * @param dx      x_B − x_A (m), now
-   * @param ra, rb  sphere radii (m); the bond acts at the point that splits the centre distance
-   *                d in the ratio R_A : R_B (the contact point of touching spheres)
    * @param v_rel   v_B − v_A (m/s) and @p omega_a, @p omega_b the spins (rad/s) over the step
    *                just taken (the half-step values of velocity Verlet), so that v Δt and ω Δt
-   *                are exactly this step's displacement and rotation increments
+   *                are exactly this step's displacement and rotation increments. The bond acts
+   *                at the point that splits the centre distance d in the ratio R_A : R_B (the
+   *                contact point of touching spheres).
    * @param rest_length  d₀, the centre distance at bonding (m)
-   * @param increment    false at setup: evaluate the forces without advancing the history
-   * @param intact  BondIntact flags, updated when a part breaks
-   * @param released  increased by the elastic energy of parts that broke (J)
-   * @return the load of the intact parts after this step (zero once both have broken)
    */
-  inline BondLoad bond_load(const ParallelBond &law, const BondSection &s, const Vec3 &dx,
-                            const double ra, const double rb, const Vec3 &v_rel, const Vec3 &omega_a,
-                            const Vec3 &omega_b, const double rest_length, const double dt,
-                            const bool increment, BondState &state, std::uint8_t &intact,
-                            double &released)
+  template <bool Increment>
+  inline int bond_step(const BondCoefficients &c, const Vec3 &dx, const Vec3 &v_rel, const Vec3 &omega_a,
+                       const Vec3 &omega_b, const double rest_length, const double dt, BondState &state,
+                       BondLoad &load)
   {
-    const double d  = norm(dx);
-    const Vec3   n  = (1. / d) * dx;
-    const double la = d * ra / (ra + rb), lb = d - la;
+    const double d_sq    = norm_square(dx);
+    const double d       = std::sqrt(d_sq); // as norm(): a bond at its rest length has no stretch
+    const double inv_d   = 1. / d;
+    const Vec3   n       = inv_d * dx;
+    const double la      = d * c.arm_a, lb = d - la;
     const double stretch = d - rest_length;
 
-    if (increment)
+    if constexpr (Increment)
     {
-      // Relative motion at the bond point over the step: shear displacement and rotations.
-      const Vec3   v_c   = v_rel - cross(la * omega_a + lb * omega_b, n);
-      const Vec3   du_s  = dt * (v_c - dot(v_c, n) * n);
-      const Vec3   dth   = dt * (omega_b - omega_a);
-      const double dth_t = dot(dth, n);
-      const Vec3   dth_b = dth - dth_t * n;
-      if (intact & parallel_intact)
-      {
-        rotate_onto_plane(state.shear_force, n);
-        rotate_onto_plane(state.bending_moment, n);
-        state.shear_force += (law.shear_stiffness * s.area) * du_s;
-        state.twisting_moment += law.shear_stiffness * s.polar * dth_t;
-        state.bending_moment += (law.normal_stiffness * s.inertia) * dth_b;
-      }
-      if (intact & contact_intact)
-      {
-        rotate_onto_plane(state.contact_shear_force, n);
-        state.contact_shear_force += law.contact_shear_stiffness * du_s;
-      }
+      // Turn the history with the bond axis, then add the relative motion at the bond point
+      // over the step: shear displacement, twist and bend.
+      const Vec3   axis_sum = state.normal + n;
+      const double h        = 1. / (1. + dot(state.normal, n));
+      const Vec3   v_c      = v_rel - cross(la * omega_a + lb * omega_b, n);
+      const Vec3   du_s     = dt * (v_c - dot(v_c, n) * n);
+      const Vec3   dth      = dt * (omega_b - omega_a);
+      const double dth_t    = dot(dth, n);
+      const Vec3   dth_b    = dth - dth_t * n;
+      turn_with_axis(state.shear_force, axis_sum, n, h);
+      turn_with_axis(state.bending_moment, axis_sum, n, h);
+      turn_with_axis(state.contact_shear_force, axis_sum, n, h);
+      state.shear_force += c.ks_area * du_s;
+      state.twisting_moment += c.ks_polar * dth_t;
+      state.bending_moment += c.kn_inertia * dth_b;
+      state.contact_shear_force += c.contact_ks * du_s;
+      state.normal = n;
     }
 
-    double fn_parallel = 0., fn_contact = 0.;
-    if (intact & parallel_intact)
-    {
-      fn_parallel = law.normal_stiffness * s.area * stretch;
-      double sigma, tau;
-      parallel_bond_stresses(s, state, fn_parallel, law.moment_contribution, sigma, tau);
-      if (sigma >= law.tensile_strength || tau >= law.shear_strength)
-      {
-        released += parallel_part_energy(law, s, state, stretch);
-        intact &= ~parallel_intact;
-        fn_parallel = 0.;
-        state.shear_force = state.bending_moment = Vec3{};
-        state.twisting_moment = 0.;
-      }
-    }
-    if (intact & contact_intact)
-    {
-      fn_contact = law.contact_normal_stiffness * stretch;
-      if (fn_contact >= law.contact_normal_strength ||
-          norm(state.contact_shear_force) >= law.contact_shear_strength)
-      {
-        released += contact_part_energy(law, state, stretch);
-        intact &= ~contact_intact;
-        fn_contact                = 0.;
-        state.contact_shear_force = Vec3{};
-      }
-    }
+    // σ̄ = F_n/A + β R̄|M_b|/I ≥ σ̄_c and τ̄ = |F_s|/A + β R̄|M_t|/J ≥ τ̄_c, compared squared
+    // (no root): each side is a sum of non-negative terms once the other is moved over.
+    const double fn_parallel  = c.kn_area * stretch;
+    const double fn_contact   = c.contact_kn * stretch;
+    const double tension_left = c.tensile_strength - fn_parallel * c.inv_area;
+    const double shear_left   = c.shear_strength - c.twist_factor * std::abs(state.twisting_moment);
+    const bool   parallel     = (tension_left <= 0.) | (shear_left <= 0.) |
+                          (c.bend_factor * c.bend_factor * norm_square(state.bending_moment) >= tension_left * tension_left) |
+                          (c.inv_area * c.inv_area * norm_square(state.shear_force) >= shear_left * shear_left);
+    const bool contact = (fn_contact >= c.contact_normal_strength) |
+                         (norm_square(state.contact_shear_force) >= c.contact_shear_strength * c.contact_shear_strength);
 
     const Vec3 shear  = state.shear_force + state.contact_shear_force;
     const Vec3 moment = state.twisting_moment * n + state.bending_moment;
     const Vec3 arm    = cross(n, shear);
-    return {(fn_parallel + fn_contact) * n + shear, la * arm + moment, lb * arm - moment};
+    load.force_on_a   = (fn_parallel + fn_contact) * n + shear;
+    load.torque_on_a  = la * arm + moment;
+    load.torque_on_b  = lb * arm - moment;
+    return (parallel ? parallel_breaks : 0) | (contact ? contact_breaks : 0);
+  }
+
+  /**
+   * Coefficients of a bond whose parts in @p intact (BondIntact flags) hold: a broken part gets
+   * zero stiffness and infinite strength, so that bond_step() leaves it out by arithmetic.
+   */
+  inline BondCoefficients intact_coefficients(BondCoefficients c, const std::uint8_t intact)
+  {
+    constexpr double never = std::numeric_limits<double>::infinity();
+    if (!(intact & parallel_intact))
+    {
+      c.kn_area = c.ks_area = c.ks_polar = c.kn_inertia = 0.;
+      c.tensile_strength = c.shear_strength = never;
+    }
+    if (!(intact & contact_intact))
+    {
+      c.contact_kn = c.contact_ks = 0.;
+      c.contact_normal_strength = c.contact_shear_strength = never;
+    }
+    return c;
+  }
+
+  /**
+   * Break the parts of a bond that bond_step() flagged in @p breaks: book their elastic energy
+   * in @p released (J), clear their history and flags, and drop them from @p c. Call
+   * bond_step<false>() afterwards for the load without them.
+   */
+  inline void break_bond_parts(const int breaks, const ParallelBond &law, const BondSection &s,
+                               const double stretch, BondCoefficients &c, BondState &state,
+                               std::uint8_t &intact, double &released)
+  {
+    if ((breaks & parallel_breaks) && (intact & parallel_intact))
+    {
+      released += parallel_part_energy(law, s, state, stretch);
+      state.shear_force = state.bending_moment = Vec3{};
+      state.twisting_moment = 0.;
+      intact &= ~parallel_intact;
+    }
+    if ((breaks & contact_breaks) && (intact & contact_intact))
+    {
+      released += contact_part_energy(law, state, stretch);
+      state.contact_shear_force = Vec3{};
+      intact &= ~contact_intact;
+    }
+    c = intact_coefficients(c, intact);
   }
 
 } // namespace interlock::dem

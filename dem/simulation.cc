@@ -272,6 +272,14 @@ namespace interlock::dem
                 ExcMessage("A bond needs a stiffness: set Bond/Normal stiffness (parallel bond) or "
                            "Bond/Contact bond normal stiffness (contact bond) > 0."));
     bond_laws_[index] = law;
+    for (std::size_t k = 0; k < bonds_.size(); ++k)
+      if (bonds_.law[k] == index)
+      {
+        bonds_.section[k] = BondSection::of(law.radius_multiplier, spheres_.radius[bonds_.a[k]], spheres_.radius[bonds_.b[k]]);
+        bonds_.coefficients[k] = intact_coefficients(
+          BondCoefficients::of(law, bonds_.section[k], spheres_.radius[bonds_.a[k]], spheres_.radius[bonds_.b[k]]),
+          bonds_.intact[k]);
+      }
     if (is_set_up_)
       check_time_step();
   }
@@ -303,8 +311,12 @@ namespace interlock::dem
     bonds_.rib.push_back(rib);
     bonds_.section.push_back(
       BondSection::of(bond_laws_[law].radius_multiplier, spheres_.radius[i], spheres_.radius[j]));
+    bonds_.coefficients.push_back(intact_coefficients(
+      BondCoefficients::of(bond_laws_[law], bonds_.section.back(), spheres_.radius[i], spheres_.radius[j]), intact));
     bonds_.rest_length.push_back(d);
-    bonds_.state.push_back({});
+    BondState state;
+    state.normal = (1. / d) * (spheres_.position[j] - spheres_.position[i]);
+    bonds_.state.push_back(state);
     bonds_.intact.push_back(intact);
     bonds_.load.push_back({});
     return bonds_.size() - 1;
@@ -371,29 +383,54 @@ namespace interlock::dem
 
   void Simulation::compute_bond_loads(const bool increment)
   {
-    const double dt       = settings_.time_step;
-    const long   n_bonds  = static_cast<long>(bonds_.size());
-    const Vec3  *x        = spheres_.position.data();
-    const Vec3  *v        = spheres_.velocity.data();
-    const Vec3  *omega    = spheres_.angular_velocity.data();
-    const double *r       = spheres_.radius.data();
-    double       released = 0.;
-    int          broke    = 0;
-#pragma omp parallel for schedule(static) reduction(+ : released) reduction(max : broke) if (n_bonds > settings_.min_spheres_for_threads)
+    if (increment)
+      bond_pass<true>();
+    else
+      bond_pass<false>();
+  }
+
+  template <bool Increment>
+  void Simulation::bond_pass()
+  {
+    const double dt      = settings_.time_step;
+    const long   n_bonds = static_cast<long>(bonds_.size());
+    const Vec3  *x       = spheres_.position.data();
+    const Vec3  *v       = spheres_.velocity.data();
+    const Vec3  *omega   = spheres_.angular_velocity.data();
+    const std::uint32_t *__restrict a    = bonds_.a.data();
+    const std::uint32_t *__restrict b    = bonds_.b.data();
+    const BondCoefficients *__restrict c = bonds_.coefficients.data();
+    const double *__restrict rest        = bonds_.rest_length.data();
+    BondState *__restrict state          = bonds_.state.data();
+    BondLoad *__restrict load            = bonds_.load.data();
+    int *__restrict breaks               = bond_breaks_.data();
+    int any = 0;
+    // Every bond, broken or not (a broken part has zero coefficients): no branches, so that
+    // the loop vectorises. Breakage is rare and fixed up after.
+#pragma omp parallel for simd schedule(static) reduction(| : any) if (n_bonds > settings_.min_spheres_for_threads)
     for (long k = 0; k < n_bonds; ++k)
     {
-      std::uint8_t &intact = bonds_.intact[k];
-      if (!intact)
-        continue;
-      const std::uint32_t i = bonds_.a[k], j = bonds_.b[k];
-      const std::uint8_t  before = intact;
-      bonds_.load[k] = bond_load(bond_laws_[bonds_.law[k]], bonds_.section[k], x[j] - x[i], r[i], r[j],
-                                 v[j] - v[i], omega[i], omega[j], bonds_.rest_length[k], dt, increment,
-                                 bonds_.state[k], intact, released);
-      broke = std::max(broke, static_cast<int>(intact != before));
+      const std::uint32_t i = a[k], j = b[k];
+      breaks[k] = bond_step<Increment>(c[k], x[j] - x[i], v[j] - v[i], omega[i], omega[j], rest[k], dt, state[k],
+                                       load[k]);
+      any |= breaks[k];
     }
+    if (!any)
+      return;
+    double released = 0.;
+    for (std::size_t k = 0; k < bonds_.size(); ++k)
+      if (bond_breaks_[k])
+      {
+        const std::uint32_t i = bonds_.a[k], j = bonds_.b[k];
+        const Vec3          dx = x[j] - x[i];
+        break_bond_parts(bond_breaks_[k], bond_laws_[bonds_.law[k]], bonds_.section[k],
+                         norm(dx) - bonds_.rest_length[k], bonds_.coefficients[k], bonds_.state[k],
+                         bonds_.intact[k], released);
+        bond_step<false>(bonds_.coefficients[k], dx, v[j] - v[i], omega[i], omega[j], bonds_.rest_length[k], dt,
+                         bonds_.state[k], bonds_.load[k]);
+      }
     released_by_breakage_ += released;
-    bonds_broke_ = bonds_broke_ || broke;
+    bonds_broke_ = true;
   }
 
   std::size_t Simulation::add_clump(const std::uint32_t shape_index, const double density,
@@ -843,7 +880,10 @@ namespace interlock::dem
     }
 
     if (bonds_.size() > 0)
+    {
+      bond_breaks_.resize(bonds_.size());
       compute_bond_loads(kick != Kick::none);
+    }
     const BondLoad      *bond_load_of = bonds_.load.data();
     const std::uint32_t *bond_offset  = bond_offset_.data();
     const std::uint32_t *bond_entry   = bond_entry_.data();

@@ -222,6 +222,8 @@ namespace interlock::dem
     void exclude_bonded_pairs(std::vector<std::uint32_t> &offset, std::vector<std::uint32_t> &partner) const;
     /** The bonds' loads for this step (history advanced unless @p increment is false). */
     void compute_bond_loads(bool increment);
+    template <bool Increment>
+    void bond_pass();
     /** Member rows of the clumps from the spheres' clump indices (after a re-sort). */
     void index_clump_members();
     /** Clumps after the member forces of this step: reduce them to each body, damp, kick and
@@ -268,6 +270,7 @@ namespace interlock::dem
     BondSet                    bonds_;
     std::vector<std::uint32_t> bond_offset_, bond_entry_;
     bool                       bonds_broke_ = false; ///< rebuild: broken pairs get contacts
+    std::vector<int>           bond_breaks_;         ///< BondBreak flags of the last pass
     /** Fixed spheres with a non-zero prescribed velocity (their work enters the balance). */
     std::vector<std::uint32_t> moving_fixed_;
 
