@@ -43,6 +43,11 @@ sed -e "s|OUT|$work/again|" "$here/tensile_short.prm" | sed '/^subsection Bond$/
 cat "$work/ok/calibrated_bond.prm" >> "$work/again.prm"
 check "calibrated_bond.prm is valid input" "$exe" --check "$work/again.prm"
 check "bond snapshot has the bond fields" grep -q "tensile_stress_ratio" "$work/ok/bonds_00000.vtu"
+check "VTU and PVD files are well-formed XML" /usr/bin/python3 -c "
+import glob, sys, xml.etree.ElementTree as ET
+files = glob.glob('$work/ok/*.vtu') + glob.glob('$work/ok/*.pvd')
+[ET.parse(f) for f in files]
+sys.exit(0 if len(files) >= 6 else 1)"
 if /usr/bin/python3 -c "import matplotlib" 2> /dev/null; then
   /usr/bin/python3 "$root/examples/geogrid_tensile/plot_tensile.py" "$work/ok" > /dev/null
   check "plot_tensile.py writes a PNG" bash -c "head -c 4 '$work/ok/tensile.png' | od -c | grep -q 'P   N   G'"
