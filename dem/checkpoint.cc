@@ -196,7 +196,7 @@ namespace interlock::dem
   {
     AssertThrow(is_set_up_, ExcMessage("Simulation::save_state(): call setup() (or load_state()) first."));
     StateFile f(path, true);
-    for (const char *g : {"scalars", "spheres", "clumps", "shapes", "walls", "pairs", "wall_contacts", "bonds"})
+    for (const char *g : {"scalars", "spheres", "clumps", "shapes", "walls", "pairs", "wall_contacts", "bonds", "attached"})
       f.group(g);
 
     f.write_scalar("format_version", static_cast<std::uint32_t>(format_version));
@@ -327,6 +327,14 @@ namespace interlock::dem
     f.write("bonds/state", bonds_.state);
     f.write("bonds/intact", bonds_.intact);
     f.write("bonds/load", bonds_.load);
+    std::vector<std::uint32_t> attached_sphere, attached_wall;
+    for (const auto &[i, w] : attached_)
+    {
+      attached_sphere.push_back(i);
+      attached_wall.push_back(w);
+    }
+    f.write("attached/sphere", attached_sphere);
+    f.write("attached/wall", attached_wall);
   }
 
   void Simulation::load_state(const std::string &path)
@@ -505,6 +513,18 @@ namespace interlock::dem
       bonds_.coefficients[k] = intact_coefficients(
         BondCoefficients::of(bond_laws_[bonds_.law[k]], bonds_.section[k], s.radius[bonds_.a[k]], s.radius[bonds_.b[k]]),
         bonds_.intact[k]);
+    std::vector<std::uint32_t> attached_sphere, attached_wall;
+    f.read("attached/sphere", attached_sphere);
+    f.read("attached/wall", attached_wall);
+    AssertThrow(attached_sphere.size() == attached_wall.size(),
+                ExcMessage("The wall attachments in '" + path + "' are inconsistent: the file is damaged."));
+    attached_.clear();
+    for (std::size_t k = 0; k < attached_sphere.size(); ++k)
+    {
+      AssertThrow(attached_sphere[k] < n && attached_wall[k] < walls_.size(),
+                  ExcMessage("The wall attachments in '" + path + "' are inconsistent: the file is damaged."));
+      attached_.emplace_back(attached_sphere[k], attached_wall[k]);
+    }
     index_bonds();
     index_moving_fixed();
 

@@ -48,6 +48,19 @@ namespace interlock::dem
     return n;
   }
 
+  std::size_t attach_geogrid_edges(Simulation &simulation, const PlacedGeogrid &placed,
+                                   const GeogridSheet &sheet, const std::uint32_t wall)
+  {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < sheet.n_spheres(); ++i)
+      if (sheet.on_edge[i])
+      {
+        simulation.attach_to_wall(placed.first_sphere + i, wall);
+        ++n;
+      }
+    return n;
+  }
+
   double rib_axial_stiffness(const GeogridSheet &sheet, const std::uint32_t rib, const ParallelBond &law)
   {
     double compliance = 0.;

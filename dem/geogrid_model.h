@@ -63,6 +63,14 @@ namespace interlock::dem
                                   const GeogridSheet &sheet, const Vec3 &velocity = {});
 
   /**
+   * Attach the spheres of a placed sheet flagged on_edge to wall @p wall of @p simulation (see
+   * Simulation::attach_to_wall()): they move with it and it carries their reactions, as the shear
+   * box carries a clamped geogrid. Returns the number of spheres attached.
+   */
+  std::size_t attach_geogrid_edges(Simulation &simulation, const PlacedGeogrid &placed,
+                                   const GeogridSheet &sheet, std::uint32_t wall);
+
+  /**
    * Axial stiffness of one rib of @p sheet (N/m): its n + 1 bonds k_b = k̄_n A + k_n^cb in
    * series, with the section of the bond law @p law between a rib sphere and its neighbour.
    */

@@ -353,9 +353,17 @@ namespace interlock::dem
     std::ostringstream sink;
     ProgressReporter   progress(log ? *log : sink, n_rows * steps_per_row, log != nullptr,
                               "tensile " + geometry.name + " " + test.direction);
-    curve.strain.push_back(0.);
-    curve.force_per_metre.push_back(0.);
-    curve.n_broken.push_back(0.);
+    auto record = [&](const double strain, const double t) {
+      curve.strain.push_back(strain);
+      curve.force_per_metre.push_back(t);
+      curve.n_broken.push_back(static_cast<double>(sim->n_broken_bonds()));
+      const BondGroupStatistics g = bond_group_statistics(*sim).front();
+      curve.mean_bond_force.push_back(g.mean_force);
+      curve.max_bond_force.push_back(g.max_force);
+      curve.mean_rib_strain.push_back(g.mean_rib_strain);
+      curve.max_rib_strain.push_back(g.max_rib_strain);
+    };
+    record(0., 0.);
     if (vtu)
       vtu->write(*sim);
     // The pull starts smoothly: its speed ramps up over the first rows (a sudden start sends a
@@ -377,9 +385,7 @@ namespace interlock::dem
           force -= sim->spheres().force[i].x;
       const double strain = pulled_by / curve.gauge_length;
       const double t      = force / curve.width;
-      curve.strain.push_back(strain);
-      curve.force_per_metre.push_back(t);
-      curve.n_broken.push_back(static_cast<double>(sim->n_broken_bonds()));
+      record(strain, t);
       if (strain > 1e-3 && sim->n_broken_bonds() == 0)
       {
         const EnergyBalance e = sim->energies();
@@ -436,10 +442,12 @@ namespace interlock::dem
     {
       std::ofstream out(path);
       AssertThrow(out, ExcMessage("Cannot write '" + path + "': check Simulation/Output directory."));
-      out << header << "strain,force_kN_per_m,broken_bonds\n";
+      out << header
+          << "strain,force_kN_per_m,broken_bonds,mean_bond_force_N,max_bond_force_N,mean_rib_strain,max_rib_strain\n";
       for (std::size_t k = 0; k < c.strain.size(); ++k)
-        out << fmt(c.strain[k], "%.6g") << ',' << fmt(1e-3 * c.force_per_metre[k], "%.6g") << ','
-            << c.n_broken[k] << '\n';
+        out << fmt(c.strain[k], "%.6g") << ',' << fmt(1e-3 * c.force_per_metre[k], "%.6g") << ',' << c.n_broken[k]
+            << ',' << fmt(c.mean_bond_force[k], "%.6g") << ',' << fmt(c.max_bond_force[k], "%.6g") << ','
+            << fmt(c.mean_rib_strain[k], "%.6g") << ',' << fmt(c.max_rib_strain[k], "%.6g") << '\n';
     }
 
     std::string describe(const TensileCurve &c)

@@ -81,6 +81,8 @@ namespace interlock::dem
   {
     std::vector<double> strain, force_per_metre; ///< –, N/m
     std::vector<double> n_broken;                ///< broken bonds at each row
+    std::vector<double> mean_bond_force, max_bond_force; ///< N, intact bonds, at each row
+    std::vector<double> mean_rib_strain, max_rib_strain; ///< – (strain along the ribs)
     double width = 0., gauge_length = 0.;        ///< m: width carried by the strip's ribs, clamp distance
     std::size_t n_spheres = 0, n_bonds = 0, n_longitudinal_ribs = 0;
     double ultimate = 0., strain_at_ultimate = 0.; ///< N/m, –

@@ -349,10 +349,26 @@ namespace interlock::dem
 
   void Simulation::index_moving_fixed()
   {
+    std::vector<std::uint8_t> on_wall(spheres_.size(), 0);
+    for (const auto &[i, w] : attached_)
+      on_wall[i] = 1;
     moving_fixed_.clear();
     for (std::size_t i = 0; i < spheres_.size(); ++i)
-      if (spheres_.motion[i] == SphereSet::Motion::fixed && norm_square(spheres_.velocity[i]) > 0.)
+      if (spheres_.motion[i] == SphereSet::Motion::fixed && norm_square(spheres_.velocity[i]) > 0. && !on_wall[i])
         moving_fixed_.push_back(static_cast<std::uint32_t>(i));
+  }
+
+  void Simulation::attach_to_wall(const std::size_t i, const std::uint32_t wall)
+  {
+    AssertThrow(!is_set_up_, ExcMessage("Spheres must be attached to walls before Simulation::setup()."));
+    AssertThrow(i < spheres_.size() && wall < walls_.size(),
+                ExcMessage("attach_to_wall(): sphere " + std::to_string(i) + " or wall " + std::to_string(wall) +
+                           " does not exist (" + std::to_string(spheres_.size()) + " spheres, " +
+                           std::to_string(walls_.size()) + " walls)."));
+    AssertThrow(spheres_.motion[i] != SphereSet::Motion::clump_member,
+                ExcMessage("A clump member cannot be attached to a wall."));
+    spheres_.fix(i, walls_[wall].velocity);
+    attached_.emplace_back(static_cast<std::uint32_t>(i), wall);
   }
 
   void Simulation::exclude_bonded_pairs(std::vector<std::uint32_t> &offset,
@@ -656,6 +672,8 @@ namespace interlock::dem
         new_of_old[order[k]] = static_cast<std::uint32_t>(k);
       index_clump_members();
       bonds_.renumber_spheres(new_of_old);
+      for (auto &[i, w] : attached_)
+        i = new_of_old[i];
       search_.bin(spheres_.position, spheres_.radius, settings_.skin);
     }
 
@@ -1039,6 +1057,11 @@ namespace interlock::dem
       w.force += wall_force_[k];
       w.moment += cross(wall_point_[k] - centroid[wall_index_[k]], wall_force_[k]);
     }
+    for (const auto &[i, w] : attached_) // what the clamps hold
+    {
+      walls_[w].force += force[i];
+      walls_[w].moment += cross(x[i] - centroid[w], force[i]);
+    }
 
     dissipated_friction_ += friction;
     dissipated_viscous_ += viscous;
@@ -1053,6 +1076,10 @@ namespace interlock::dem
       return;
     const double dt        = settings_.time_step;
     const long   n_spheres = static_cast<long>(spheres_.size());
+
+    // Clamped spheres move with their walls.
+    for (const auto &[i, w] : attached_)
+      spheres_.velocity[i] = walls_[w].velocity;
 
     // First half kick and drift of the first step; later ones are fused into the force pass.
 #pragma omp parallel for schedule(static) if (n_spheres > settings_.min_spheres_for_threads)

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace interlock::dem
@@ -134,6 +135,14 @@ namespace interlock::dem
                          std::uint32_t rib = BondSet::no_rib);
 
     const BondSet &bonds() const { return bonds_; }
+
+    /**
+     * Attach sphere @p i (local index, before setup()) to wall @p wall, as a lab clamp holds a
+     * geogrid to the box: the sphere is fixed and moves with the wall's velocity (taken at the
+     * start of each run_steps() call), and its reaction is added to the wall's force and moment,
+     * so that the wall carries what the clamp holds (and its work is the wall's).
+     */
+    void attach_to_wall(std::size_t i, std::uint32_t wall);
 
     /** Bonds of which at least one part broke since setup() or load_state(). */
     std::size_t n_broken_bonds() const { return bonds_.size() - bonds_.n_intact(); }
@@ -271,7 +280,10 @@ namespace interlock::dem
     std::vector<std::uint32_t> bond_offset_, bond_entry_;
     bool                       bonds_broke_ = false; ///< rebuild: broken pairs get contacts
     std::vector<int>           bond_breaks_;         ///< BondBreak flags of the last pass
-    /** Fixed spheres with a non-zero prescribed velocity (their work enters the balance). */
+    /** Spheres attached to walls: (local sphere index, wall index). */
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> attached_;
+    /** Fixed spheres with a non-zero prescribed velocity, not attached to a wall (their work
+     * enters the balance). */
     std::vector<std::uint32_t> moving_fixed_;
 
     double        time_ = 0.;

@@ -37,6 +37,12 @@ check "calibrated stiffness within 1 % of 250 kN/m" \
   awk '/^  run [0-9]+: initial stiffness/ { j = $5 + 0 } END { exit !(j > 247.5 && j < 252.5) }' "$work/ok/summary.txt"
 check "calibrated strip within 3 % of both targets" awk -F, \
   '/^[0-9]/ { e = $4 < 0 ? -$4 : $4; if (e > 0.03) bad = 1; n++ } END { exit bad || n != 2 }' "$work/ok/calibration.csv"
+# Before breakage every MD rib of a biaxial strip stretches like the strip: the largest rib
+# strain equals the applied strain (3 %: at CI's fast pull the rib next to the moving clamp
+# leads by ~2 %).
+check "rib strain follows the strip strain" awk -F, \
+  '/^[0-9]/ && $3 == 0 && $1 > 0.01 { r = $7 / $1; if (r < 0.97 || r > 1.03) bad = 1; n++ } END { exit bad || n < 5 }' \
+  "$work/ok/tensile.csv"
 check "quasi-static (kinetic/bond energy below 0.01)" \
   awk '/quasi-static check/ { r = $NF + 0; found = 1 } END { exit !(found && r < 0.01) }' "$work/ok/summary.txt"
 sed -e "s|OUT|$work/again|" "$here/tensile_short.prm" | sed '/^subsection Bond$/,/^end$/d' > "$work/again.prm"

@@ -310,3 +310,33 @@ TEST(ParallelBond, BadParametersAreRejected)
   EXPECT_THROW(sim.add_bond(0, 0, l), dealii::ExceptionBase);
   EXPECT_THROW(sim.add_bond(0, 5, l), dealii::ExceptionBase);
 }
+
+// A sphere attached to a wall (a clamp) moves with the wall and the wall carries its reaction:
+// A clamped to a wall moving at v towards B (held), bonded: after n steps A has moved v n Δt,
+// the wall force is the bond force −k̄_nA δ (1e-9), and the wall's work equals the bond energy
+// to O(1/n) (the work is booked with the force of the step before, 2/n).
+TEST(ParallelBond, AttachedSphereMovesWithItsWallAndLoadsIt)
+{
+  const ParallelBond law = bond_law();
+  const double       dt = 1e-7, v = 1e-3;
+  const int          n  = 100;
+  Simulation         sim(contact_model(), settings(dt));
+  sim.walls().push_back(floor_wall(-1.));
+  sim.walls()[0].velocity = {v, 0., 0.};
+  sim.spheres().add(0, {0., 0., 0.}, radius, density);
+  sim.spheres().add(1, {2. * radius, 0., 0.}, radius, density);
+  sim.spheres().fix(1);
+  sim.attach_to_wall(0, 0);
+  sim.add_bond(0, 1, sim.add_bond_law(law));
+  sim.setup();
+  sim.run_steps(n);
+  std::size_t a = sim.spheres().global_id[0] == 0 ? 0 : 1;
+  const double delta = v * n * dt;
+  const double k     = law.normal_stiffness * BondSection::of(law.radius_multiplier, radius, radius).area;
+  EXPECT_LT(std::abs(sim.spheres().position[a].x - delta), 1e-12 * radius);
+  EXPECT_LT(rel(sim.walls()[0].force.x, -k * delta), 1e-9);
+  EXPECT_EQ(sim.walls()[0].force.x, sim.spheres().force[a].x);
+  const EnergyBalance e = sim.energies();
+  std::printf("clamp on a wall: wall work %.6g J, bond energy %.6g J\n", e.work_by_walls, e.bond_elastic);
+  EXPECT_LT(rel(e.work_by_walls, e.bond_elastic), 2. / n);
+}
