@@ -153,8 +153,10 @@ int main(int argc, char **argv)
         out << s.position[i].x << ',' << s.position[i].y << ',' << s.position[i].z << ',' << s.radius[i] << ','
             << static_cast<long>(s.clump[i] == SphereSet::no_clump ? -1 : static_cast<long>(s.clump[i])) << '\n';
     }
-    const auto start = std::chrono::steady_clock::now();
+    const auto          start    = std::chrono::steady_clock::now();
+    const std::uint64_t before   = sim->n_neighbor_rebuilds();
     sim->run_steps(timed);
+    const std::uint64_t rebuilds = sim->n_neighbor_rebuilds() - before;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double n_spheres = static_cast<double>(sim->spheres().size());
     const double n_bodies  = mode == "spheres" ? n_spheres : static_cast<double>(sim->clumps().size());
@@ -162,7 +164,8 @@ int main(int argc, char **argv)
     std::cout << "mode " << mode << " threads " << threads << " bodies " << n_bodies << " spheres " << n_spheres
               << " dt " << dt << " timed_steps " << timed << " seconds " << seconds << " ns_per_sphere_step "
               << 1e9 * seconds / (n_spheres * timed) << " ns_per_body_step " << 1e9 * seconds / (n_bodies * timed)
-              << " contacts_per_sphere " << active / n_spheres << " bytes_per_sphere "
+              << " contacts_per_sphere " << active / n_spheres << " rebuilds_in_window " << rebuilds
+              << " bytes_per_sphere "
               << sim->memory_consumption() / n_spheres << '\n';
   }
   catch (const std::exception &e)
