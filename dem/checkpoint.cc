@@ -298,6 +298,7 @@ namespace interlock::dem
     f.write("walls/normal_e1_e2", wall_vectors);
     f.write("walls/velocity_force_moment_displacement", wall_motion);
     f.write("walls/work_on_spheres", wall_work);
+    f.write("walls/displacement_at_rebuild", wall_displacement_at_rebuild_);
     f.write_strings("walls/name", wall_names);
 
     f.write("pairs/offset", pair_offset_);
@@ -445,6 +446,7 @@ namespace interlock::dem
     f.read("walls/normal_e1_e2", wall_vectors);
     f.read("walls/velocity_force_moment_displacement", wall_motion);
     f.read("walls/work_on_spheres", wall_work);
+    f.read("walls/displacement_at_rebuild", wall_displacement_at_rebuild_);
     const std::vector<std::string> wall_names = f.read_strings("walls/name");
     const std::size_t              n_walls    = wall_shape.size();
     AssertThrow(wall_vertices.size() == 4 * n_walls && wall_vectors.size() == 3 * n_walls &&

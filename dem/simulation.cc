@@ -358,6 +358,77 @@ namespace interlock::dem
         moving_fixed_.push_back(static_cast<std::uint32_t>(i));
   }
 
+  void Simulation::set_servo(const WallServo &servo)
+  {
+    AssertThrow(servo.wall < walls_.size(),
+                ExcMessage("A servo needs an existing wall: wall " + std::to_string(servo.wall) + " of " +
+                           std::to_string(walls_.size()) + "."));
+    AssertThrow(std::abs(norm(servo.axis) - 1.) < 1e-9,
+                ExcMessage("The servo axis of wall '" + walls_[servo.wall].name + "' must be a unit vector."));
+    AssertThrow(servo.target_stress >= 0. && std::isfinite(servo.target_stress),
+                ExcMessage("The servo target stress of wall '" + walls_[servo.wall].name + "' must be >= 0 Pa."));
+    AssertThrow(servo.gain_factor > 0. && servo.gain_factor <= 1. && servo.max_speed > 0.,
+                ExcMessage("The servo of wall '" + walls_[servo.wall].name +
+                           "' needs a gain factor in (0, 1] (PFC: 0.5) and a maximum speed > 0 m/s."));
+    WallServo s = servo;
+    if (s.area <= 0.)
+      s.area = walls_[s.wall].area();
+    AssertThrow(contacts_.kind == ContactLawKind::linear || s.wall_stiffness > 0.,
+                ExcMessage("A servo with the Hertz-Mindlin law needs WallServo::wall_stiffness (N/m), an "
+                           "estimate of the sphere-wall contact stiffness."));
+    clear_servo(s.wall);
+    servos_.push_back(s);
+  }
+
+  void Simulation::clear_servo(const std::uint32_t wall)
+  {
+    servos_.erase(std::remove_if(servos_.begin(), servos_.end(), [&](const WallServo &s) { return s.wall == wall; }),
+                  servos_.end());
+  }
+
+  double Simulation::servo_stress(const std::uint32_t wall) const
+  {
+    for (const WallServo &s : servos_)
+      if (s.wall == wall)
+        return dot(walls_[wall].force, s.axis) / s.area;
+    AssertThrow(false, ExcMessage("Wall " + std::to_string(wall) + " has no servo."));
+    return 0.;
+  }
+
+  void Simulation::apply_servos()
+  {
+    if (servos_.empty())
+      return;
+    // How fast each wall's force answers its velocity: a contact's spring gives k Δt per unit
+    // speed over the step and its dashpot η at once (η = c √(m k); with restitution < 1 it can
+    // outweigh the spring, and a servo that ignored it would overshoot every step).
+    const double        dt = settings_.time_step;
+    std::vector<double> response(walls_.size(), 0.);
+    for (std::size_t i = 0; i + 1 < wall_offset_.size(); ++i)
+      for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
+        if (norm_square(wall_force_[k]) > 0.)
+        {
+          if (contacts_.kind == ContactLawKind::linear)
+          {
+            const LinearSpring &law = contacts_.linear_wall[spheres_.material[i]];
+            const double m = spheres_.inv_mass[i] > 0. ? 1. / spheres_.inv_mass[i] : 0.;
+            response[wall_index_[k]] += law.normal_stiffness * dt + law.damping * std::sqrt(m * law.normal_stiffness);
+          }
+          else
+            response[wall_index_[k]] -= 1.; // counted; scaled by the servo's stiffness below
+        }
+    for (const WallServo &s : servos_)
+    {
+      Wall        &w     = walls_[s.wall];
+      const double sigma = dot(w.force, s.axis) / s.area;
+      const double r     = response[s.wall] >= 0. ? response[s.wall] : -response[s.wall] * s.wall_stiffness * dt;
+      double speed = s.max_speed * (sigma > s.target_stress ? 1. : -1.); // no contact: approach
+      if (r > 0.)
+        speed = std::clamp(s.gain_factor * s.area / r * (sigma - s.target_stress), -s.max_speed, s.max_speed);
+      w.velocity += (speed - dot(w.velocity, s.axis)) * s.axis;
+    }
+  }
+
   void Simulation::attach_to_wall(const std::size_t i, const std::uint32_t wall)
   {
     AssertThrow(!is_set_up_, ExcMessage("Spheres must be attached to walls before Simulation::setup()."));
@@ -821,6 +892,9 @@ namespace interlock::dem
 
     spheres_.position_at_rebuild = spheres_.position;
     wall_travel_since_rebuild_   = 0.;
+    wall_displacement_at_rebuild_.resize(walls_.size());
+    for (std::size_t k = 0; k < walls_.size(); ++k)
+      wall_displacement_at_rebuild_[k] = walls_[k].displacement;
     bonds_broke_                 = false;
     displacement_bound_          = 0.;
     ++n_rebuilds_;
@@ -1111,15 +1185,21 @@ namespace interlock::dem
 
     for (std::uint64_t s = 0; s < n_steps; ++s)
     {
-      // Walls: work done on the spheres over this step, then the move.
-      double max_wall_speed = 0.;
-      for (Wall &w : walls_)
+      // Walls: servo velocities from the last forces, the work done on the spheres over this
+      // step, then the move.
+      apply_servos();
+      // The walls' travel since the rebuild from their displacements, so that a wall moved by
+      // hand between runs (Wall::translate()) is accounted for too.
+      wall_displacement_at_rebuild_.resize(walls_.size(), Vec3{});
+      double travel = 0.;
+      for (std::size_t k = 0; k < walls_.size(); ++k)
       {
+        Wall &w = walls_[k];
         work_by_walls_ -= dot(w.force, w.velocity) * dt;
         w.translate(dt * w.velocity);
-        max_wall_speed = std::max(max_wall_speed, norm(w.velocity));
+        travel = std::max(travel, norm(w.displacement - wall_displacement_at_rebuild_[k]));
       }
-      wall_travel_since_rebuild_ += max_wall_speed * dt;
+      wall_travel_since_rebuild_ = travel;
       for (const std::uint32_t i : moving_fixed_)
         work_by_walls_ -= dot(spheres_.force[i], spheres_.velocity[i]) * dt;
 

@@ -61,6 +61,27 @@ namespace interlock::dem
     }
   };
 
+  /**
+   * A PFC-style servo holding a wall at a normal stress (literature.md, "PFC-style servo"): each
+   * step the wall moves along @p axis (unit, pointing away from the grains) at
+   *   v = G (σ_measured − σ_target),   G = α A / Σ_c (k_n Δt + η_c),
+   * |v| ≤ max_speed, with σ_measured = F_wall·axis / A and the sum over the wall's contacts.
+   * PFC's G = α A/(k_n N_c Δt) leaves out the dashpots η_c = c √(m k_n): with a restitution
+   * below 1 they answer a wall speed at once and can outweigh the springs, and the servo would
+   * overshoot. With no contact the wall approaches at max_speed. Servos are settings, not part
+   * of a saved state: set them again after load_state().
+   */
+  struct WallServo
+  {
+    std::uint32_t wall = 0;
+    Vec3          axis = {0., 0., 1.};
+    double        target_stress = 0.; ///< Pa, compression positive
+    double        area          = 0.; ///< m²; 0: the wall's area
+    double        gain_factor   = 0.5; ///< α
+    double        max_speed     = 0.1; ///< m/s
+    double        wall_stiffness = 0.; ///< k_n (N/m) for Hertz–Mindlin (linear: the law's, with dashpots)
+  };
+
   /** One active contact, for measurements (not for the time loop). */
   struct ContactRecord
   {
@@ -135,6 +156,17 @@ namespace interlock::dem
                          std::uint32_t rib = BondSet::no_rib);
 
     const BondSet &bonds() const { return bonds_; }
+
+    /**
+     * Servo-control a wall (see WallServo); replaces any servo of the same wall. The wall's
+     * velocity along the axis is then set every step; its other components are kept.
+     * Throws naming a bad value.
+     */
+    void set_servo(const WallServo &servo);
+    /** Remove the servo of @p wall (its velocity stays as it was last set). */
+    void clear_servo(std::uint32_t wall);
+    /** Normal stress on a servo-controlled wall now (Pa, compression positive). */
+    double servo_stress(std::uint32_t wall) const;
 
     /**
      * Attach sphere @p i (local index, before setup()) to wall @p wall, as a lab clamp holds a
@@ -280,6 +312,9 @@ namespace interlock::dem
     std::vector<std::uint32_t> bond_offset_, bond_entry_;
     bool                       bonds_broke_ = false; ///< rebuild: broken pairs get contacts
     std::vector<int>           bond_breaks_;         ///< BondBreak flags of the last pass
+    std::vector<WallServo> servos_;
+    /** Set the servo-controlled walls' velocities from their forces (before the walls move). */
+    void apply_servos();
     /** Spheres attached to walls: (local sphere index, wall index). */
     std::vector<std::pair<std::uint32_t, std::uint32_t>> attached_;
     /** Fixed spheres with a non-zero prescribed velocity, not attached to a wall (their work
@@ -290,6 +325,7 @@ namespace interlock::dem
     std::uint64_t step_ = 0;
     std::uint64_t n_rebuilds_ = 0;
     double        wall_travel_since_rebuild_ = 0.;
+    std::vector<Vec3> wall_displacement_at_rebuild_; ///< per wall (m)
     double        displacement_bound_ = 0.; ///< ≥ largest sphere displacement since the rebuild (m)
     std::vector<Vec3> wall_centroid_;
     double        critical_step_ = 0.;

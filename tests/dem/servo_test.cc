@@ -1,0 +1,128 @@
+// The PFC-style wall servo (literature.md): a platen brought onto a settled pack of spheres
+// holds the target normal stress, follows a new target, and the stress reaches the base.
+
+#include "test_helpers.h"
+
+#include <dem/particle_io.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+using namespace interlock::dem;
+using namespace interlock::dem::testing;
+
+namespace
+{
+  /**
+   * 250 spheres (r 2–3 mm, ρ 2000 kg/m³) settled under gravity in a 40 mm box; then the top
+   * wall (index 5) is moved to just above the pack and servoed to @p target.
+   */
+  std::unique_ptr<Simulation> pack(const double target, double &weight)
+  {
+    const double k     = 1e5;
+    // Frictionless walls: the base must then carry the platen's load and the weight.
+    auto model = ContactModel::linear(linear_spring(k, k / 2, 0.3, 0.5), linear_spring(k, k / 2, 0., 0.5));
+    SimulationSettings s = settings(4e-6, {0., 0., -9.81});
+    s.local_damping      = 0.3;
+    s.time_step_safety   = 0.3;
+    auto       sim       = std::make_unique<Simulation>(model, s);
+    const Box  box{{0., 0., 0.}, {0.04, 0.04, 0.06}};
+    const auto seeds = random_spheres(box, 250, 0.002, 0.003, 7);
+    weight           = 0.;
+    for (std::size_t i = 0; i < seeds.size(); ++i)
+    {
+      sim->spheres().add(i, seeds[i].position, seeds[i].radius, 2000.);
+      weight += sphere_mass(seeds[i].radius, 2000.) * 9.81;
+    }
+    for (const Wall &w : box_walls(box.lo, box.hi))
+      sim->walls().push_back(w);
+    sim->setup();
+    sim->run_steps(150000); // settled under gravity
+    double top = 0.;
+    for (std::size_t i = 0; i < sim->spheres().size(); ++i)
+      top = std::max(top, sim->spheres().position[i].z + sim->spheres().radius[i]);
+    sim->walls()[5].translate({0., 0., top + 1e-4 - sim->walls()[5].vertex(0).z});
+    WallServo servo;
+    servo.wall          = 5;
+    servo.axis          = {0., 0., 1.};
+    servo.target_stress = target;
+    servo.max_speed     = 0.05;
+    sim->set_servo(servo);
+    return sim;
+  }
+
+  /** Mean platen stress, its range and the mean base stress over @p n samples 100 steps apart. */
+  void sample(Simulation &sim, const int n, double &mean, double &lo, double &hi, double &base)
+  {
+    mean = base = 0.;
+    lo          = 1e300;
+    hi          = 0.;
+    for (int k = 0; k < n; ++k)
+    {
+      sim.run_steps(100);
+      const double sigma = sim.servo_stress(5);
+      mean += sigma / n;
+      lo = std::min(lo, sigma);
+      hi = std::max(hi, sigma);
+      base += -sim.walls()[4].force.z / sim.walls()[4].area() / n;
+    }
+  }
+} // namespace
+
+// 10 kPa on a settled pack: over 20,000 steps after 40,000 of loading the mean platen stress is
+// within 1 % of the target, its scatter within 2 %, and the base carries the target plus the
+// grains' weight per area within 2 % (frictionless walls take no share; with μ 0.3 on the
+// walls this pack's base gets 9 % less, the Janssen effect). The walls' dashpots (restitution
+// 0.5) answer the platen's speed at once: the servo gain accounts for them.
+TEST(Servo, HoldsTheTargetNormalStress)
+{
+  const double target = 1e4;
+  double       weight;
+  auto         sim = pack(target, weight);
+  sim->run_steps(40000);
+  double mean, lo, hi, base;
+  sample(*sim, 200, mean, lo, hi, base);
+  const double base_expected = target + weight / sim->walls()[4].area();
+  std::printf("servo: platen %.5g Pa (target %.5g), range %.5g..%.5g Pa, base %.5g Pa (expected %.5g)\n", mean,
+              target, lo, hi, base, base_expected);
+  EXPECT_LT(rel(mean, target), 0.01);
+  EXPECT_LT((hi - lo) / target, 0.02);
+  EXPECT_LT(rel(base, base_expected), 0.02);
+}
+
+// A changed target is followed: from 10 kPa to 20 kPa (mean within 1 %).
+TEST(Servo, FollowsANewTarget)
+{
+  double weight;
+  auto   sim = pack(1e4, weight);
+  sim->run_steps(40000);
+  WallServo servo;
+  servo.wall          = 5;
+  servo.target_stress = 2e4;
+  servo.max_speed     = 0.05;
+  sim->set_servo(servo);
+  sim->run_steps(30000);
+  double mean, lo, hi, base;
+  sample(*sim, 100, mean, lo, hi, base);
+  std::printf("servo: new target 2e4 Pa, platen %.5g Pa\n", mean);
+  EXPECT_LT(rel(mean, 2e4), 0.01);
+}
+
+TEST(Servo, BadSettingsAreRejected)
+{
+  double    weight;
+  auto      sim = pack(1e4, weight);
+  WallServo s;
+  s.wall = 17;
+  EXPECT_THROW(sim->set_servo(s), dealii::ExceptionBase);
+  s.wall = 5;
+  s.axis = {0., 0., 2.};
+  EXPECT_THROW(sim->set_servo(s), dealii::ExceptionBase);
+  s.axis        = {0., 0., 1.};
+  s.gain_factor = 0.;
+  EXPECT_THROW(sim->set_servo(s), dealii::ExceptionBase);
+  EXPECT_THROW(sim->servo_stress(3), dealii::ExceptionBase);
+}
