@@ -368,7 +368,7 @@ namespace interlock::dem
     s.motion.resize(motion.size());
     for (std::size_t i = 0; i < motion.size(); ++i)
     {
-      AssertThrow(motion[i] <= 2, ExcMessage("The saved state '" + path + "' has an unknown sphere motion."));
+      AssertThrow(motion[i] <= 3, ExcMessage("The saved state '" + path + "' has an unknown sphere motion."));
       s.motion[i] = static_cast<SphereSet::Motion>(motion[i]);
     }
     f.read("spheres/clump", s.clump);

@@ -349,12 +349,9 @@ namespace interlock::dem
 
   void Simulation::index_moving_fixed()
   {
-    std::vector<std::uint8_t> on_wall(spheres_.size(), 0);
-    for (const auto &[i, w] : attached_)
-      on_wall[i] = 1;
     moving_fixed_.clear();
     for (std::size_t i = 0; i < spheres_.size(); ++i)
-      if (spheres_.motion[i] == SphereSet::Motion::fixed && norm_square(spheres_.velocity[i]) > 0. && !on_wall[i])
+      if (spheres_.motion[i] == SphereSet::Motion::fixed && norm_square(spheres_.velocity[i]) > 0.)
         moving_fixed_.push_back(static_cast<std::uint32_t>(i));
   }
 
@@ -439,6 +436,7 @@ namespace interlock::dem
     AssertThrow(spheres_.motion[i] != SphereSet::Motion::clump_member,
                 ExcMessage("A clump member cannot be attached to a wall."));
     spheres_.fix(i, walls_[wall].velocity);
+    spheres_.motion[i] = SphereSet::Motion::on_wall;
     attached_.emplace_back(static_cast<std::uint32_t>(i), wall);
   }
 
@@ -1089,8 +1087,8 @@ namespace interlock::dem
         v[i] += (h * inv_m[i]) * f;
         omega[i] += (h * inv_i[i]) * t;
       }
-      if (kick == Kick::and_next_drift && motion != SphereSet::Motion::clump_member)
-        x[i] += dt * v[i]; // a fixed sphere moves at its prescribed velocity
+      if (kick == Kick::and_next_drift && (motion == SphereSet::Motion::free || motion == SphereSet::Motion::fixed))
+        x[i] += dt * v[i]; // a fixed sphere moves at its prescribed velocity; on a wall, with it
       // The speed bounds the displacement for the Verlet-skin test, and doubles as the check
       // for a non-finite state: a NaN or infinity in a force or torque reaches v or ω at once.
       const double speed_sq = norm_square(v[i]);
@@ -1151,10 +1149,6 @@ namespace interlock::dem
     const double dt        = settings_.time_step;
     const long   n_spheres = static_cast<long>(spheres_.size());
 
-    // Clamped spheres move with their walls.
-    for (const auto &[i, w] : attached_)
-      spheres_.velocity[i] = walls_[w].velocity;
-
     // First half kick and drift of the first step; later ones are fused into the force pass.
 #pragma omp parallel for schedule(static) if (n_spheres > settings_.min_spheres_for_threads)
     for (long i = 0; i < n_spheres; ++i)
@@ -1164,7 +1158,7 @@ namespace interlock::dem
         spheres_.velocity[i] += (0.5 * dt * spheres_.inv_mass[i]) * spheres_.force[i];
         spheres_.angular_velocity[i] += (0.5 * dt * spheres_.inv_inertia[i]) * spheres_.torque[i];
       }
-      if (spheres_.motion[i] != SphereSet::Motion::clump_member)
+      if (spheres_.motion[i] == SphereSet::Motion::free || spheres_.motion[i] == SphereSet::Motion::fixed)
         spheres_.position[i] += dt * spheres_.velocity[i];
     }
     double max_speed_sq = 0.;
@@ -1200,6 +1194,11 @@ namespace interlock::dem
         travel = std::max(travel, norm(w.displacement - wall_displacement_at_rebuild_[k]));
       }
       wall_travel_since_rebuild_ = travel;
+      for (const auto &[i, w] : attached_) // clamped spheres move with their walls
+      {
+        spheres_.velocity[i] = walls_[w].velocity;
+        spheres_.position[i] += dt * spheres_.velocity[i];
+      }
       for (const std::uint32_t i : moving_fixed_)
         work_by_walls_ -= dot(spheres_.force[i], spheres_.velocity[i]) * dt;
 

@@ -170,9 +170,9 @@ namespace interlock::dem
 
     /**
      * Attach sphere @p i (local index, before setup()) to wall @p wall, as a lab clamp holds a
-     * geogrid to the box: the sphere is fixed and moves with the wall's velocity (taken at the
-     * start of each run_steps() call), and its reaction is added to the wall's force and moment,
-     * so that the wall carries what the clamp holds (and its work is the wall's).
+     * geogrid to the box: the sphere moves with the wall step by step (also under a servo), and
+     * its reaction is added to the wall's force and moment, so that the wall carries what the
+     * clamp holds (and its work is the wall's).
      */
     void attach_to_wall(std::size_t i, std::uint32_t wall);
 

@@ -20,12 +20,14 @@ namespace interlock::dem
   struct SphereSet
   {
     /** How a sphere moves: integrated on its own, held to a prescribed velocity (zero: still),
-     * or carried by its clump. */
+     * carried by its clump, or carried by a wall (Simulation::attach_to_wall(): it moves with
+     * the wall, step by step, even when the wall's velocity changes). */
     enum class Motion : std::uint8_t
     {
       free,
       fixed,
-      clump_member
+      clump_member,
+      on_wall
     };
     static constexpr std::uint32_t no_clump = 0xffffffffu;
 

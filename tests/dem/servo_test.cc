@@ -39,11 +39,16 @@ namespace
     }
     for (const Wall &w : box_walls(box.lo, box.hi))
       sim->walls().push_back(w);
+    // A marker clamped to the platen, 5 mm above it (it touches nothing): it must ride along.
+    // (Radius r_min, so that it leaves the default Verlet skin unchanged.)
+    sim->spheres().add(seeds.size(), {0.02, 0.02, box.hi.z + 0.005}, 0.002, 2000.);
+    sim->attach_to_wall(seeds.size(), 5);
     sim->setup();
     sim->run_steps(150000); // settled under gravity
     double top = 0.;
     for (std::size_t i = 0; i < sim->spheres().size(); ++i)
-      top = std::max(top, sim->spheres().position[i].z + sim->spheres().radius[i]);
+      if (sim->spheres().motion[i] == SphereSet::Motion::free)
+        top = std::max(top, sim->spheres().position[i].z + sim->spheres().radius[i]);
     sim->walls()[5].translate({0., 0., top + 1e-4 - sim->walls()[5].vertex(0).z});
     WallServo servo;
     servo.wall          = 5;
@@ -72,7 +77,7 @@ namespace
   }
 } // namespace
 
-// 10 kPa on a settled pack: over 20,000 steps after 40,000 of loading the mean platen stress is
+// 10 kPa on a settled pack: over 20,000 steps after 60,000 of loading the mean platen stress is
 // within 1 % of the target, its scatter within 2 %, and the base carries the target plus the
 // grains' weight per area within 2 % (frictionless walls take no share; with μ 0.3 on the
 // walls this pack's base gets 9 % less, the Janssen effect). The walls' dashpots (restitution
@@ -82,9 +87,19 @@ TEST(Servo, HoldsTheTargetNormalStress)
   const double target = 1e4;
   double       weight;
   auto         sim = pack(target, weight);
-  sim->run_steps(40000);
+  auto marker_height = [&]() {
+    for (std::size_t i = 0; i < sim->spheres().size(); ++i)
+      if (sim->spheres().motion[i] == SphereSet::Motion::on_wall)
+        return sim->spheres().position[i].z - sim->walls()[5].vertex(0).z;
+    return -1.;
+  };
+  const double marker_before = marker_height();
+  sim->run_steps(60000);
   double mean, lo, hi, base;
   sample(*sim, 200, mean, lo, hi, base);
+  std::printf("servo: platen moved %.4g mm; marker clamped to it moved with it to %.2g m\n",
+              1e3 * sim->walls()[5].displacement.z, std::abs(marker_height() - marker_before));
+  EXPECT_LT(std::abs(marker_height() - marker_before), 1e-12); // a clamp follows a servoed wall
   const double base_expected = target + weight / sim->walls()[4].area();
   std::printf("servo: platen %.5g Pa (target %.5g), range %.5g..%.5g Pa, base %.5g Pa (expected %.5g)\n", mean,
               target, lo, hi, base, base_expected);
