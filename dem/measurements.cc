@@ -29,6 +29,22 @@ namespace interlock::dem
       if (region.contains(b))
         add(-c.force_on_a, c.point - b);
     }
+    // Bonds transmit force like contacts, at their bond point (which splits the centre
+    // distance R_A : R_B). Their couples (twisting and bending) would add an asymmetric part
+    // that this tensor leaves out, as it leaves out contact couples.
+    const BondSet &bonds = simulation.bonds();
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+    {
+      if (!bonds.intact[k])
+        continue;
+      const std::uint32_t i = bonds.a[k], j = bonds.b[k];
+      const Vec3          point = s.position[i] + bonds.coefficients[k].arm_a * (s.position[j] - s.position[i]);
+      const Vec3         &f     = bonds.load[k].force_on_a;
+      if (region.contains(s.position[i]))
+        add(f, point - s.position[i]);
+      if (region.contains(s.position[j]))
+        add(-f, point - s.position[j]);
+    }
     const double v = region.volume();
     for (auto &row : sigma)
       for (double &x : row)

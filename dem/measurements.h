@@ -25,9 +25,9 @@ namespace interlock::dem
    * Average stress in @p region from contact forces, compression positive (Pa):
    *   σ_ij = −(1/V) Σ_p∈V Σ_c f_i^c (x_c − x_p)_j,
    * over bodies p (free spheres and clumps, x_p the centre of mass) with centre in the region
-   * and all their contacts c (with spheres and walls), f^c the force on p. For a pair with both
-   * bodies inside this is −(1/V) f ⊗ l with the branch vector l. Quasi-static: the inertial
-   * (kinetic) part is not included.
+   * and all their contacts c (with spheres and walls) and intact bonds, f^c the force on p. For
+   * a pair with both bodies inside this is −(1/V) f ⊗ l with the branch vector l. Quasi-static:
+   * the inertial (kinetic) part is not included, nor are the couples of bonds.
    */
   Tensor3 contact_stress(const Simulation &simulation, const Box &region);
 

@@ -5,6 +5,8 @@
 
 #include "test_helpers.h"
 
+#include <dem/measurements.h>
+
 #include <deal.II/base/exceptions.h>
 
 #include <gtest/gtest.h>
@@ -339,4 +341,22 @@ TEST(ParallelBond, AttachedSphereMovesWithItsWallAndLoadsIt)
   const EnergyBalance e = sim.energies();
   std::printf("clamp on a wall: wall work %.6g J, bond energy %.6g J\n", e.work_by_walls, e.bond_elastic);
   EXPECT_LT(rel(e.work_by_walls, e.bond_elastic), 2. / n);
+}
+
+// Bonds enter the contact stress like contacts: a pair stretched by δ in a region of volume V
+// holds σ_xx = −F d / V (tension negative, compression positive), F = k̄_n A δ (1e-9).
+TEST(ParallelBond, BondForcesEnterTheContactStress)
+{
+  const ParallelBond law = bond_law();
+  Pair               p(law);
+  const double       delta = 1e-6;
+  const int          n     = 100;
+  p.drive({delta / (n * p.dt), 0., 0.}, {}, {}, n);
+  p.sim.spheres().velocity[1] = {};
+  const Box     region{{-0.01, -0.01, -0.01}, {0.01, 0.01, 0.01}};
+  const Tensor3 sigma = contact_stress(p.sim, region);
+  const double  F     = law.normal_stiffness * BondSection::of(law.radius_multiplier, radius, radius).area * delta;
+  const double  d     = 2. * radius + delta;
+  EXPECT_LT(rel(sigma[0][0], -F * d / region.volume()), 1e-9);
+  EXPECT_LT(std::abs(sigma[1][1]), 1e-12 * F * d / region.volume());
 }
