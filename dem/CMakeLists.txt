@@ -18,6 +18,7 @@ add_library(interlock_dem STATIC
   geogrid.cc
   geogrid_model.cc
   geogrid_tensile.cc
+  shear_box.cc
   specimen.cc
   specimen_scenario.cc
   wall.cc
