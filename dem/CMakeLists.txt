@@ -10,6 +10,7 @@ add_library(interlock_dem STATIC
   granular_box.cc
   particle_io.cc
   progress.cc
+  run_directory.cc
   simulation.cc
   sphere_set.cc
   checkpoint.cc

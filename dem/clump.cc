@@ -1,4 +1,5 @@
 #include <dem/clump.h>
+#include <dem/format.h>
 
 #include <deal.II/base/exceptions.h>
 
@@ -115,12 +116,6 @@ namespace interlock::dem
       return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(a);
     }
 
-    std::string fmt(const double x)
-    {
-      char buffer[32];
-      std::snprintf(buffer, sizeof(buffer), "%.3g", x);
-      return buffer;
-    }
   } // namespace
 
   UnionMassProperties union_mass_properties(const ClumpShape &shape, const double tolerance)

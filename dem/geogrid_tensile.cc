@@ -4,7 +4,9 @@
 #include <dem/granular_box.h>
 #include <dem/output.h>
 #include <dem/progress.h>
+#include <dem/run_directory.h>
 #include <dem/simulation.h>
+#include <dem/format.h>
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/utilities.h>
@@ -28,13 +30,6 @@ namespace interlock::dem
 
   namespace
   {
-    std::string fmt(const double x, const char *format = "%.4g")
-    {
-      char buffer[48];
-      std::snprintf(buffer, sizeof(buffer), format, x);
-      return buffer;
-    }
-
     constexpr double infinity = std::numeric_limits<double>::infinity();
     double           strength_or_infinite(const double x) { return x > 0. ? x : infinity; }
     double           strength_for_prm(const double x) { return std::isfinite(x) ? x : 0.; }
@@ -298,7 +293,7 @@ namespace interlock::dem
     const double x_min = *std::min_element(xs.begin(), xs.end()), x_max = *std::max_element(xs.begin(), xs.end());
     const double gap_x = min_gap(xs), gap_y = min_gap(ys);
     AssertThrow(x_max - x_min > 0.5 * test.gauge_length && gap_y < std::numeric_limits<double>::max(),
-                ExcMessage("Tensile test: a strip " + fmt(1e3 * test.width) + " x " + fmt(1e3 * test.gauge_length) +
+                ExcMessage("Tensile test: a strip " + fmt(1e3 * test.width, "%.4g") + " x " + fmt(1e3 * test.gauge_length, "%.4g") +
                            " mm holds too few junctions of " + geometry.name +
                            ": raise Tensile test/Width and Gauge length to several apertures."));
     std::vector<int> side(sheet.n_spheres(), 0); // −1 held, +1 pulled
@@ -454,18 +449,18 @@ namespace interlock::dem
     {
       std::ostringstream s;
       s << "strip: " << c.n_spheres << " spheres, " << c.n_bonds << " bonds, " << c.n_longitudinal_ribs
-        << " longitudinal ribs over a width of " << fmt(1e3 * c.width) << " mm, clamp distance "
-        << fmt(1e3 * c.gauge_length) << " mm, time step " << fmt(c.time_step) << " s\n";
+        << " longitudinal ribs over a width of " << fmt(1e3 * c.width, "%.4g") << " mm, clamp distance "
+        << fmt(1e3 * c.gauge_length, "%.4g") << " mm, time step " << fmt(c.time_step, "%.4g") << " s\n";
       for (const double e : {0.005, 0.02, 0.05})
       {
         const double t = c.force_at(e);
         if (t >= 0.)
-          s << "  at " << fmt(100. * e) << " %: " << fmt(1e-3 * t) << " kN/m (secant stiffness " << fmt(1e-3 * t / e)
+          s << "  at " << fmt(100. * e, "%.4g") << " %: " << fmt(1e-3 * t, "%.4g") << " kN/m (secant stiffness " << fmt(1e-3 * t / e, "%.4g")
             << " kN/m)\n";
         else
-          s << "  at " << fmt(100. * e) << " %: not reached\n";
+          s << "  at " << fmt(100. * e, "%.4g") << " %: not reached\n";
       }
-      s << "  ultimate " << fmt(1e-3 * c.ultimate) << " kN/m at " << fmt(100. * c.strain_at_ultimate) << " % strain"
+      s << "  ultimate " << fmt(1e-3 * c.ultimate, "%.4g") << " kN/m at " << fmt(100. * c.strain_at_ultimate, "%.4g") << " % strain"
         << (c.ruptured ? " (ruptured)" : " (not ruptured by the maximum strain)") << "\n"
         << "  quasi-static check: largest kinetic / bond energy before breakage " << fmt(c.max_kinetic_ratio, "%.2g")
         << (c.max_kinetic_ratio > 0.01 ? "  WARNING: above 0.01, lower Tensile test/Pull speed" : "") << "\n";
@@ -510,13 +505,8 @@ namespace interlock::dem
                                     std::ostream &log)
   {
     const std::string &dir = prm.simulation.output_directory;
-    fs::create_directories(dir);
-    for (const char *stale : {"FAILED.txt", "summary.txt", "tensile.csv", "calibrated_bond.prm", "calibration.csv"})
-      fs::remove(fs::path(dir) / stale);
-    {
-      std::ofstream out(fs::path(dir) / "used_parameters.prm");
-      out << used_parameters;
-    }
+    const std::vector<std::string> results = {"tensile.csv", "calibrated_bond.prm", "calibration.csv"};
+    start_run_directory(dir, results, used_parameters);
     try
     {
       const int             n_threads = set_threads(prm.simulation.threads);
@@ -547,13 +537,13 @@ namespace interlock::dem
         const double j_target = num / den;
         if (test.target_ultimate > 0.)
           AssertThrow(test.target_ultimate / j_target < 0.8 * test.max_strain,
-                      ExcMessage("Tensile test: the target ultimate " + fmt(1e-3 * test.target_ultimate) +
-                                 " kN/m is reached at about " + fmt(100. * test.target_ultimate / j_target) +
+                      ExcMessage("Tensile test: the target ultimate " + fmt(1e-3 * test.target_ultimate, "%.4g") +
+                                 " kN/m is reached at about " + fmt(100. * test.target_ultimate / j_target, "%.4g") +
                                  " % strain by the fitted stiffness; raise Tensile test/Maximum strain above " +
-                                 fmt(1.3 * test.target_ultimate / j_target) + "."));
-        calibration << "calibration: target stiffness " << fmt(1e-3 * j_target)
+                                 fmt(1.3 * test.target_ultimate / j_target, "%.4g") + "."));
+        calibration << "calibration: target stiffness " << fmt(1e-3 * j_target, "%.4g")
                     << " kN/m (least squares through the target points), target ultimate "
-                    << (test.target_ultimate > 0. ? fmt(1e-3 * test.target_ultimate) + " kN/m" : "none") << "\n";
+                    << (test.target_ultimate > 0. ? fmt(1e-3 * test.target_ultimate, "%.4g") + " kN/m" : "none") << "\n";
         bool converged = false;
         for (unsigned int run = 1; run <= test.calibration_runs && !converged; ++run)
         {
@@ -577,9 +567,9 @@ namespace interlock::dem
                                        curve.max_stress_ratio * test.target_ultimate /
                                          std::max(curve.force_per_metre.back(), 1e-30);
           }
-          calibration << "  run " << run << ": initial stiffness " << fmt(1e-3 * j) << " kN/m, ultimate "
-                      << fmt(1e-3 * curve.ultimate) << " kN/m" << (curve.ruptured ? "" : " (no rupture)")
-                      << " -> stiffness x " << fmt(k_scale) << ", strength x " << fmt(s_scale) << "\n";
+          calibration << "  run " << run << ": initial stiffness " << fmt(1e-3 * j, "%.4g") << " kN/m, ultimate "
+                      << fmt(1e-3 * curve.ultimate, "%.4g") << " kN/m" << (curve.ruptured ? "" : " (no rupture)")
+                      << " -> stiffness x " << fmt(k_scale, "%.4g") << ", strength x " << fmt(s_scale, "%.4g") << "\n";
           log << calibration.str().substr(calibration.str().rfind("  run"));
           converged = std::abs(k_scale - 1.) < 0.01 && std::abs(s_scale - 1.) < 0.01 &&
                       (test.target_ultimate == 0. || curve.ruptured);
@@ -600,15 +590,15 @@ namespace interlock::dem
           const double sim_t = curve.force_at(e);
           cal << fmt(e, "%.6g") << ',' << fmt(1e-3 * t, "%.6g") << ',' << fmt(1e-3 * sim_t, "%.6g") << ','
               << fmt(sim_t / t - 1., "%.4f") << '\n';
-          calibration << "  at " << fmt(100. * e) << " %: target " << fmt(1e-3 * t) << " kN/m, calibrated strip "
-                      << fmt(1e-3 * sim_t) << " kN/m (" << fmt(100. * (sim_t / t - 1.), "%+.1f") << " %)\n";
+          calibration << "  at " << fmt(100. * e, "%.4g") << " %: target " << fmt(1e-3 * t, "%.4g") << " kN/m, calibrated strip "
+                      << fmt(1e-3 * sim_t, "%.4g") << " kN/m (" << fmt(100. * (sim_t / t - 1.), "%+.1f") << " %)\n";
         }
         if (test.target_ultimate > 0.)
         {
           cal << "ultimate," << fmt(1e-3 * test.target_ultimate, "%.6g") << ',' << fmt(1e-3 * curve.ultimate, "%.6g")
               << ',' << fmt(curve.ultimate / test.target_ultimate - 1., "%.4f") << '\n';
-          calibration << "  ultimate: target " << fmt(1e-3 * test.target_ultimate) << " kN/m, calibrated strip "
-                      << fmt(1e-3 * curve.ultimate) << " kN/m at " << fmt(100. * curve.strain_at_ultimate)
+          calibration << "  ultimate: target " << fmt(1e-3 * test.target_ultimate, "%.4g") << " kN/m, calibrated strip "
+                      << fmt(1e-3 * curve.ultimate, "%.4g") << " kN/m at " << fmt(100. * curve.strain_at_ultimate, "%.4g")
                       << " % strain\n";
         }
         write_bond_prm((fs::path(dir) / "calibrated_bond.prm").string(), law,
@@ -619,22 +609,19 @@ namespace interlock::dem
 
       write_curve((fs::path(dir) / "tensile.csv").string(), curve,
                   "# Interlock geogrid tensile test: " + g.name + " along " + test.direction +
-                    "; force per metre = pull / rib width (" + fmt(1e3 * curve.width) + " mm)\n");
+                    "; force per metre = pull / rib width (" + fmt(1e3 * curve.width, "%.4g") + " mm)\n");
       std::ofstream summary(fs::path(dir) / "summary.txt");
       summary << "# Interlock geogrid tensile test: complete\n"
-              << "geogrid " << g.name << ", pulled along " << test.direction << " at " << fmt(test.pull_speed)
+              << "geogrid " << g.name << ", pulled along " << test.direction << " at " << fmt(test.pull_speed, "%.4g")
               << " m/s\n"
-              << describe(curve) << calibration.str() << "wall time " << fmt(curve.wall_seconds) << " s (last test)\n";
+              << describe(curve) << calibration.str() << "wall time " << fmt(curve.wall_seconds, "%.4g") << " s (last test)\n";
       log << describe(curve) << calibration.str() << "geogrid tensile: written to " << dir
           << " (summary.txt, tensile.csv" << (test.calibrate ? ", calibrated_bond.prm, calibration.csv" : "")
           << ", particles.pvd, bonds.pvd)\n";
     }
     catch (const std::exception &e)
     {
-      for (const char *partial : {"tensile.csv", "calibrated_bond.prm", "calibration.csv", "summary.txt"})
-        fs::remove(fs::path(dir) / partial);
-      std::ofstream failed(fs::path(dir) / "FAILED.txt");
-      failed << "The geogrid tensile scenario failed; nothing here is a result.\n" << e.what() << '\n';
+      mark_run_failed(dir, results, "geogrid tensile scenario", e.what());
       throw;
     }
   }

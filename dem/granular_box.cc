@@ -1,4 +1,5 @@
 #include <dem/granular_box.h>
+#include <dem/run_directory.h>
 #include <dem/measurements.h>
 #include <dem/output.h>
 #include <dem/particle_io.h>
@@ -210,13 +211,7 @@ namespace interlock::dem
         << std::setprecision(6);
 
     const std::string dir = prm.simulation.output_directory;
-    fs::create_directories(dir);
-    for (const char *stale : {"FAILED.txt", "summary.txt", "series.csv.incomplete"})
-      fs::remove(fs::path(dir) / stale);
-    {
-      std::ofstream out(fs::path(dir) / "used_parameters.prm");
-      out << used_parameters;
-    }
+    start_run_directory(dir, {"series.csv.incomplete"}, used_parameters);
 
     std::vector<std::string> columns = {"time_s", "step", "kinetic_J", "rotational_J", "gravitational_J",
                                         "elastic_J", "friction_J", "viscous_J", "local_damping_J",

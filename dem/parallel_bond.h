@@ -125,14 +125,6 @@ namespace interlock::dem
     Vec3 torque_on_b; ///< N m, about B's centre
   };
 
-  /** Stresses of a parallel bond against its strengths, and its forces (for output). */
-  struct BondStress
-  {
-    double normal_force;  ///< N, tension positive (both parts)
-    double shear_force;   ///< N, magnitude (both parts)
-    double tensile_stress, shear_stress; ///< σ̄, τ̄ of the parallel bond (Pa)
-  };
-
   /**
    * The smallest rotation taking the unit @p from onto the unit @p to, applied to @p v ⊥ from:
    * R v = v − ((to·v)/(1 + from·to)) (from + to). Exact, length-preserving, no square root;

@@ -1,4 +1,5 @@
 #include <dem/simulation.h>
+#include <dem/format.h>
 
 #include <deal.II/base/exceptions.h>
 
@@ -11,17 +12,6 @@
 namespace interlock::dem
 {
   using dealii::ExcMessage;
-
-  namespace
-  {
-    /** A number as a user reads it in a message: three significant digits. */
-    std::string fmt(const double x)
-    {
-      char buffer[32];
-      std::snprintf(buffer, sizeof(buffer), "%.3g", x);
-      return buffer;
-    }
-  } // namespace
 
   Simulation::Simulation(const ContactModel &contacts, const SimulationSettings &settings)
     : contacts_(contacts)

@@ -1,4 +1,5 @@
 #include <dem/specimen.h>
+#include <dem/format.h>
 
 #include <deal.II/base/exceptions.h>
 
@@ -17,13 +18,6 @@ namespace interlock::dem
 
   namespace
   {
-    std::string fmt(const double x, const char *format = "%.3g")
-    {
-      char buffer[48];
-      std::snprintf(buffer, sizeof(buffer), format, x);
-      return buffer;
-    }
-
     ContactModel with_friction(ContactModel model, const double mu)
     {
       for (LinearSpring &l : model.linear_sphere)

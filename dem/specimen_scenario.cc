@@ -1,7 +1,9 @@
 #include <dem/granular_box.h>
 #include <dem/output.h>
+#include <dem/run_directory.h>
 #include <dem/shape/grading.h>
 #include <dem/specimen_scenario.h>
+#include <dem/format.h>
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/utilities.h>
@@ -21,13 +23,6 @@ namespace interlock::dem
 
   namespace
   {
-    std::string fmt(const double x, const char *format = "%.3g")
-    {
-      char buffer[48];
-      std::snprintf(buffer, sizeof(buffer), format, x);
-      return buffer;
-    }
-
     std::string resolve(const std::string &file, const std::string &input_directory)
     {
       fs::path p(file);
@@ -124,13 +119,8 @@ namespace interlock::dem
   {
     const SpecimenInputParameters &in  = prm.specimen;
     const std::string             &dir = prm.simulation.output_directory;
-    fs::create_directories(dir);
-    for (const char *stale : {"FAILED.txt", "summary.txt", "specimen.h5", "particles.vtu", "walls.vtu", "grading.csv"})
-      fs::remove(fs::path(dir) / stale);
-    {
-      std::ofstream out(fs::path(dir) / "used_parameters.prm");
-      out << used_parameters;
-    }
+    const std::vector<std::string> results = {"specimen.h5", "particles.vtu", "walls.vtu", "grading.csv"};
+    start_run_directory(dir, results, used_parameters);
     try
     {
       const int n_threads = set_threads(prm.simulation.threads);
@@ -233,10 +223,7 @@ namespace interlock::dem
     }
     catch (const std::exception &e)
     {
-      for (const char *partial : {"specimen.h5", "particles.vtu", "walls.vtu", "grading.csv"})
-        fs::remove(fs::path(dir) / partial);
-      std::ofstream failed(fs::path(dir) / "FAILED.txt");
-      failed << "The specimen scenario failed; nothing here is a result.\n" << e.what() << '\n';
+      mark_run_failed(dir, results, "specimen scenario", e.what());
       throw;
     }
   }

@@ -5,10 +5,7 @@
 set -u
 exe=$1
 here=$(cd "$(dirname "$0")" && pwd)
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
+source "$(cd "$(dirname "$0")" && pwd)/../check_helpers.sh"
 
 # case NAME EXPECTED_MESSAGE SED_EXPRESSION [EXTRA_FILE_NAME EXTRA_FILE_TEXT]
 case_() {
@@ -62,5 +59,4 @@ else
   failed=$((failed + 1)); echo "FAIL missing_input: $(cat "$work/none.err")"
 fi
 
-echo "$passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish "app.bad_input"

@@ -6,14 +6,7 @@
 set -u
 exe=$1
 root=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-check() { # NAME CONDITION-COMMAND...
-  local name=$1; shift
-  if "$@"; then passed=$((passed + 1)); echo "PASS $name"; else failed=$((failed + 1)); echo "FAIL $name"; fi
-}
+source "$(cd "$(dirname "$0")" && pwd)/../check_helpers.sh"
 
 for prm in "$root"/examples/*/*.prm "$root"/bench/*.prm; do
   check "--check $(basename "$prm")" "$exe" --check "$prm"
@@ -38,5 +31,4 @@ sys.exit(0 if len(files) >= 8 else 1)"
 check "short pour closes its energy balance within 1 %" awk '/energy balance error/ { exit !($4 < 1.0) }' "$work/log"
 check "progress or summary printed" grep -q "ns per particle-step" "$work/log"
 
-echo "$passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish "app.examples"

@@ -7,14 +7,7 @@ set -u
 exe=$1
 root=$2
 here=$(cd "$(dirname "$0")" && pwd)
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-check() { # NAME CONDITION-COMMAND...
-  local name=$1; shift
-  if "$@"; then passed=$((passed + 1)); echo "PASS $name"; else failed=$((failed + 1)); echo "FAIL $name"; fi
-}
+source "$(cd "$(dirname "$0")" && pwd)/../check_helpers.sh"
 make_prm() { # OUT-DIR [sed expression] -> prm path
   sed -e "s|OUT|$work/$1|" ${2:+-e "$2"} "$here/tensile_short.prm" > "$work/$1.prm"
   echo "$work/$1.prm"
@@ -78,5 +71,4 @@ check "a strip without ribs exits non-zero" test $rc -ne 0
 check "a strip without ribs leaves FAILED.txt and no summary" \
   bash -c "test -e '$work/tiny/FAILED.txt' && test ! -e '$work/tiny/summary.txt'"
 
-echo "geogrid tensile: $passed passed, $failed failed"
-test $failed -eq 0
+finish "geogrid tensile"

@@ -8,14 +8,7 @@ set -u
 exe=$1
 root=$2
 here=$(cd "$(dirname "$0")" && pwd)
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-check() { # NAME CONDITION-COMMAND...
-  local name=$1; shift
-  if "$@"; then passed=$((passed + 1)); echo "PASS $name"; else failed=$((failed + 1)); echo "FAIL $name"; fi
-}
+source "$(cd "$(dirname "$0")" && pwd)/../check_helpers.sh"
 make_prm() { # OUT-DIR [sed expression] -> prm path
   sed -e "s|OUT|$work/$1|" -e "s|ROOT|$root|g" ${2:+-e "$2"} "$here/specimen_short.prm" > "$work/$1.prm"
   echo "$work/$1.prm"
@@ -49,5 +42,4 @@ rc=$?
 check "impossible unit weight exits non-zero" test $rc -ne 0
 check "impossible unit weight names the entry" grep -q "Specimen/Target dry unit weight" "$work/dense.log"
 
-echo "$passed passed, $failed failed"
-test $failed -eq 0
+finish "app.specimen"

@@ -6,10 +6,7 @@
 set -u
 exe=$1
 base=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
+source "$(cd "$(dirname "$0")" && pwd)/../check_helpers.sh"
 
 # case NAME EXPECTED_MESSAGE SED_EXPRESSION
 case_() {
@@ -58,5 +55,4 @@ case_ monitor_point_in_cavity "Track foundation/Output/Monitor points: 'cavity' 
   "s|set Polynomial degree = 1|set Polynomial degree = 1\n    set DEM zone = 1.5, 1.5, -2.5, 2.5, 2.5, -1.5|; s|capping top: 0, 0, -0.30|cavity: 2, 2, -2|"
 case_ unknown_history "entry named History does not match" "s|set History         = haversine|set History = square|"
 
-echo "fem.bad_input: $passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish "fem.bad_input"

@@ -8,14 +8,7 @@ short=$2
 root=$3
 mpiexec=$4
 export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1} OMP_NUM_THREADS=${OMP_NUM_THREADS:-1}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-check() { # NAME CONDITION-COMMAND...
-  local name=$1; shift
-  if "$@"; then passed=$((passed + 1)); echo "PASS $name"; else failed=$((failed + 1)); echo "FAIL $name"; fi
-}
+source "$(cd "$(dirname "$0")" && pwd)/../check_helpers.sh"
 
 check "--check examples/track_foundation/track_foundation.prm" \
   bash -c "'$exe' --check '$root/examples/track_foundation/track_foundation.prm' | grep -q 'is valid (track foundation)'"
@@ -51,5 +44,4 @@ s0 = float(last['sleeper_centre_settlement_mm']); s1 = float(last['capping_top_s
 sys.exit(0 if float(first['sleeper_centre_settlement_mm']) == 0 and s0 > s1 > 0 else 1)"
 check "summary printed" grep -q "Newmark steps" "$work/log"
 
-echo "fem.track_foundation_example: $passed passed, $failed failed"
-[[ $failed -eq 0 ]]
+finish "fem.track_foundation_example"
