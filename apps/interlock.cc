@@ -2,6 +2,7 @@
 // (a library function), report. No scenario logic lives here.
 
 #include <coupling/coupling_info.h>
+#include <dem/direct_shear.h>
 #include <dem/geogrid_tensile.h>
 #include <dem/granular_box.h>
 #include <dem/parameters.h>
@@ -26,21 +27,24 @@ namespace
   void declare_all(dealii::ParameterHandler &prm)
   {
     prm.declare_entry("Scenario", "granular box",
-                      dealii::Patterns::Selection("granular box|specimen|geogrid tensile|track foundation"),
+                      dealii::Patterns::Selection("granular box|specimen|geogrid tensile|direct shear|track foundation"),
                       "What to run. 'granular box': spheres in a box of walls (pour, settle, "
                       "compress), the DEM example. 'specimen': capping grains as clumps from a "
                       "grading, deposited and compacted to a target porosity, saved for later "
                       "tests (subsection Specimen). 'geogrid tensile': a wide-width tensile test of a "
                       "geogrid strip of bonded spheres, optionally calibrating the bond law to "
-                      "data-sheet values (subsections Geogrid, Bond, Tensile test). 'track foundation': the FE-only layered "
+                      "data-sheet values (subsections Geogrid, Bond, Tensile test). 'direct shear': the "
+                      "large-scale direct shear test of the seed study, unreinforced and with "
+                      "geogrids, on one specimen (subsections Direct shear, Specimen, Geogrid, Bond). "
+                      "'track foundation': the FE-only layered "
                       "track foundation under a sleeper load (subsection Track foundation; runs "
-                      "on any number of MPI ranks). Direct shear and coupled scenarios come "
-                      "with later issues.");
+                      "on any number of MPI ranks). The coupled scenario comes with its issue.");
     interlock::dem::GranularBoxParameters::declare(prm);
     interlock::dem::SpecimenInputParameters::declare(prm); // shares Simulation and Contact
     interlock::dem::GeogridInputParameters::declare(prm);
     interlock::dem::BondInputParameters::declare(prm);
     interlock::dem::TensileTestParameters::declare(prm);
+    interlock::dem::declare_direct_shear_parameters(prm);
     interlock::fem::TrackFoundationParameters::declare(prm);
   }
 
@@ -146,6 +150,23 @@ int main(int argc, char **argv)
       prm.print_parameters(used, dealii::ParameterHandler::PRM);
       interlock::dem::run_specimen_scenario(parameters, std::filesystem::path(file).parent_path().string(),
                                             used.str(), std::cout);
+      return 0;
+    }
+    if (prm.get("Scenario") == "direct shear")
+    {
+      interlock::dem::DirectShearScenarioParameters parameters;
+      parameters.parse(prm);
+      if (check_only)
+      {
+        std::cout << "interlock: " << file << " is valid (direct shear, " << parameters.shear.configurations.size()
+                  << " configuration(s) x " << parameters.shear.normal_stresses.size()
+                  << " normal stress(es); the specimen is read or prepared when it runs).\n";
+        return 0;
+      }
+      std::ostringstream used;
+      prm.print_parameters(used, dealii::ParameterHandler::PRM);
+      interlock::dem::run_direct_shear_scenario(parameters, std::filesystem::path(file).parent_path().string(),
+                                                used.str(), std::cout);
       return 0;
     }
     if (prm.get("Scenario") == "geogrid tensile")

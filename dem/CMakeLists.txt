@@ -20,6 +20,7 @@ add_library(interlock_dem STATIC
   geogrid_model.cc
   geogrid_tensile.cc
   shear_box.cc
+  direct_shear.cc
   specimen.cc
   specimen_scenario.cc
   wall.cc

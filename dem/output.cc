@@ -220,6 +220,50 @@ namespace interlock::dem
     out << "      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
   }
 
+  void write_contacts_vtu(const std::string &path, const Simulation &simulation)
+  {
+    const SphereSet          &s = simulation.spheres();
+    std::vector<Vec3>         points;
+    std::vector<double>       normal, overlap;
+    std::vector<Vec3>         force;
+    std::vector<std::uint8_t> geogrid;
+    for (const ContactRecord &c : simulation.contacts())
+      if (!c.is_wall)
+      {
+        points.push_back(s.position[c.sphere]);
+        points.push_back(s.position[c.other]);
+        normal.push_back(-dot(c.force_on_a, c.normal));
+        force.push_back(c.force_on_a);
+        overlap.push_back(c.overlap);
+        geogrid.push_back(s.motion[c.sphere] != SphereSet::Motion::clump_member ||
+                          s.motion[c.other] != SphereSet::Motion::clump_member);
+      }
+    const std::size_t         n = normal.size();
+    std::vector<std::int64_t> connectivity(2 * n), offsets(n);
+    std::vector<std::uint8_t> types(n, 3); // VTK_LINE
+    for (std::size_t k = 0; k < 2 * n; ++k)
+      connectivity[k] = static_cast<std::int64_t>(k);
+    for (std::size_t k = 0; k < n; ++k)
+      offsets[k] = static_cast<std::int64_t>(2 * k + 2);
+    std::ofstream out = open(path);
+    out << "<?xml version=\"1.0\"?>\n"
+        << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt32\">\n"
+        << "  <UnstructuredGrid>\n"
+        << "    <Piece NumberOfPoints=\"" << 2 * n << "\" NumberOfCells=\"" << n << "\">\n"
+        << "      <Points>\n";
+    data_array(out, "position", flatten(points), 3);
+    out << "      </Points>\n      <Cells>\n";
+    data_array(out, "connectivity", connectivity, 1);
+    data_array(out, "offsets", offsets, 1);
+    data_array(out, "types", types, 1);
+    out << "      </Cells>\n      <CellData Scalars=\"normal_force\">\n";
+    data_array(out, "normal_force", normal, 1);
+    data_array(out, "force", flatten(force), 3);
+    data_array(out, "overlap", overlap, 1);
+    data_array(out, "geogrid", geogrid, 1);
+    out << "      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+  }
+
   void write_pvd(const std::string &path, const std::vector<std::pair<double, std::string>> &files)
   {
     std::ofstream out = open(path);
@@ -253,6 +297,13 @@ namespace interlock::dem
       bond_files_.emplace_back(simulation.time(), basename(bonds));
       write_pvd(directory_ + "/bonds.pvd", bond_files_);
     }
+    if (write_contacts_)
+    {
+      const std::string contacts = directory_ + "/contacts_" + tag + ".vtu";
+      write_contacts_vtu(contacts, simulation);
+      contact_files_.emplace_back(simulation.time(), basename(contacts));
+      write_pvd(directory_ + "/contacts.pvd", contact_files_);
+    }
   }
 
   std::vector<std::string> VtuSeriesWriter::series_files() const
@@ -260,6 +311,8 @@ namespace interlock::dem
     std::vector<std::string> files{directory_ + "/particles.pvd", directory_ + "/walls.pvd"};
     if (!bond_files_.empty())
       files.push_back(directory_ + "/bonds.pvd");
+    if (!contact_files_.empty())
+      files.push_back(directory_ + "/contacts.pvd");
     return files;
   }
 

@@ -21,8 +21,11 @@ namespace interlock::dem
     /** Files go to @p directory, named particles_NNNNN.vtu and walls_NNNNN.vtu. */
     explicit VtuSeriesWriter(const std::string &directory);
 
-    /** Write one snapshot of @p simulation and update both .pvd files. */
+    /** Write one snapshot of @p simulation and update the .pvd files. */
     void write(const Simulation &simulation);
+
+    /** Also write the sphere–sphere contacts (force chains, write_contacts_vtu()) as contacts.pvd. */
+    void set_write_contacts(const bool write) { write_contacts_ = write; }
 
     /** The .pvd files, for renaming when a run fails. */
     std::vector<std::string> series_files() const;
@@ -30,8 +33,17 @@ namespace interlock::dem
   private:
     std::string                             directory_;
     unsigned int                            index_ = 0;
-    std::vector<std::pair<double, std::string>> particle_files_, wall_files_, bond_files_;
+    bool                                    write_contacts_ = false;
+    std::vector<std::pair<double, std::string>> particle_files_, wall_files_, bond_files_, contact_files_;
   };
+
+  /**
+   * Write the sphere–sphere contacts of @p simulation as a .vtu of lines between the centres
+   * of the two spheres (force chains: in ParaView, *Tube* scaled by normal_force), with cell
+   * data normal_force (N), force (N, on the first sphere), overlap (m) and geogrid (1 when a
+   * sphere of the pair is not a clump member, e.g. a geogrid sphere).
+   */
+  void write_contacts_vtu(const std::string &path, const Simulation &simulation);
 
   /** Write a .pvd collection of (time, file) pairs. */
   void write_pvd(const std::string &path, const std::vector<std::pair<double, std::string>> &files);

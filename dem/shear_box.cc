@@ -17,6 +17,10 @@ namespace interlock::dem
     positive(length, "Length");
     positive(width, "Width");
     positive(height, "Height");
+    AssertThrow(gap >= 0. && gap < 0.5 * height && std::isfinite(gap),
+                dealii::ExcMessage("Shear box/Gap must lie in [0, height / 2), got " + std::to_string(gap) + " m."));
+    AssertThrow(ledge >= 0. && std::isfinite(ledge),
+                dealii::ExcMessage("Shear box/Ledge must be >= 0 m, got " + std::to_string(ledge) + "."));
     AssertThrow(clearance >= 0. && std::isfinite(clearance),
                 dealii::ExcMessage("Shear box/Clearance must be >= 0 m, got " + std::to_string(clearance) + "."));
   }
@@ -45,7 +49,12 @@ namespace interlock::dem
     };
     box.bottom = add(Wall::parallelogram({lo.x, lo.y, lo.z}, {hi.x, lo.y, lo.z}, {lo.x, hi.y, lo.z}, "bottom"));
     box.lower  = sides(lo.z, z_mid, "lower");
-    box.upper  = sides(z_mid, z_high, "upper");
+    box.upper  = sides(z_mid + g.gap, z_high, "upper");
+    box.lower_ledge = add(Wall::parallelogram({hi.x, lo.y, z_mid}, {hi.x + g.ledge, lo.y, z_mid},
+                                              {hi.x, hi.y, z_mid}, "lower ledge"));
+    const double z_up = z_mid + g.gap;
+    box.upper_ledge   = add(Wall::parallelogram({lo.x - g.ledge, lo.y, z_up}, {lo.x, lo.y, z_up},
+                                                {lo.x - g.ledge, hi.y, z_up}, "upper ledge"));
     box.platen = add(Wall::parallelogram({lo.x, lo.y, hi.z}, {hi.x, lo.y, hi.z}, {lo.x, hi.y, hi.z}, "platen"));
     return box;
   }
@@ -54,13 +63,14 @@ namespace interlock::dem
   {
     for (const std::uint32_t w : upper)
       simulation.walls()[w].velocity = {speed, 0., 0.};
+    simulation.walls()[upper_ledge].velocity = {speed, 0., 0.};
     Vec3 &v = simulation.walls()[platen].velocity;
     v       = {speed, 0., v.z};
   }
 
   double ShearBox::upper_half_force_x(const Simulation &simulation) const
   {
-    double f = 0.;
+    double f = simulation.walls()[upper_ledge].force.x;
     for (const std::uint32_t w : upper)
       f += simulation.walls()[w].force.x;
     return f;
@@ -68,7 +78,7 @@ namespace interlock::dem
 
   double ShearBox::lower_half_force_x(const Simulation &simulation) const
   {
-    double f = simulation.walls()[bottom].force.x;
+    double f = simulation.walls()[bottom].force.x + simulation.walls()[lower_ledge].force.x;
     for (const std::uint32_t w : lower)
       f += simulation.walls()[w].force.x;
     return f;

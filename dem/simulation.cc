@@ -16,7 +16,18 @@ namespace interlock::dem
   Simulation::Simulation(const ContactModel &contacts, const SimulationSettings &settings)
     : contacts_(contacts)
     , settings_(settings)
-  {}
+    , gravity_of_material_(256, settings.gravity)
+  {
+    AssertThrow(settings.weight_factor.size() <= 256,
+                ExcMessage("SimulationSettings::weight_factor has more entries than materials (256)."));
+    for (std::size_t m = 0; m < settings.weight_factor.size(); ++m)
+    {
+      AssertThrow(settings.weight_factor[m] >= 0. && std::isfinite(settings.weight_factor[m]),
+                  ExcMessage("The weight factor of material " + std::to_string(m) + " must be finite and >= 0, got " +
+                             fmt(settings.weight_factor[m]) + "."));
+      gravity_of_material_[m] = settings.weight_factor[m] * settings.gravity;
+    }
+  }
 
   void Simulation::setup()
   {
@@ -66,6 +77,14 @@ namespace interlock::dem
       compute_forces(contacts_.hertz_sphere, contacts_.hertz_wall, Kick::none);
     is_set_up_      = true;
     initial_energy_ = energies().total();
+  }
+
+  void Simulation::set_time_step(const double time_step)
+  {
+    AssertThrow(time_step > 0. && std::isfinite(time_step),
+                ExcMessage("Simulation/Time step must be positive, got " + fmt(time_step) + " s."));
+    settings_.time_step = time_step;
+    check_time_step();
   }
 
   void Simulation::check_time_step()
@@ -360,6 +379,8 @@ namespace interlock::dem
     WallServo s = servo;
     if (s.area <= 0.)
       s.area = walls_[s.wall].area();
+    AssertThrow(s.integral_time >= 0. && std::isfinite(s.integral_time),
+                ExcMessage("The servo integral time of wall '" + walls_[s.wall].name + "' must be >= 0 s."));
     AssertThrow(contacts_.kind == ContactLawKind::linear || s.wall_stiffness > 0.,
                 ExcMessage("A servo with the Hertz-Mindlin law needs WallServo::wall_stiffness (N/m), an "
                            "estimate of the sphere-wall contact stiffness."));
@@ -404,14 +425,21 @@ namespace interlock::dem
           else
             response[wall_index_[k]] -= 1.; // counted; scaled by the servo's stiffness below
         }
-    for (const WallServo &s : servos_)
+    for (WallServo &s : servos_)
     {
       Wall        &w     = walls_[s.wall];
       const double sigma = dot(w.force, s.axis) / s.area;
       const double r     = response[s.wall] >= 0. ? response[s.wall] : -response[s.wall] * s.wall_stiffness * dt;
       double speed = s.max_speed * (sigma > s.target_stress ? 1. : -1.); // no contact: approach
       if (r > 0.)
-        speed = std::clamp(s.gain_factor * s.area / r * (sigma - s.target_stress), -s.max_speed, s.max_speed);
+      {
+        const double error = sigma - s.target_stress;
+        const double next  = s.integral_time > 0. ? s.integral + error * dt / s.integral_time : 0.;
+        const double want  = s.gain_factor * s.area / r * (error + next);
+        speed              = std::clamp(want, -s.max_speed, s.max_speed);
+        if (speed == want)
+          s.integral = next;
+      }
       w.velocity += (speed - dot(w.velocity, s.axis)) * s.axis;
     }
   }
@@ -972,7 +1000,7 @@ namespace interlock::dem
     // Pass 2, per sphere: its pairs as owner, then as partner (a fixed order), bonds, wall contacts,
     // gravity, local damping, then the kicks (and drift) of velocity Verlet. Reading the owner
     // rows again costs less than storing and reloading per-sphere sums (48 bytes each way).
-    const Vec3   g            = settings_.gravity;
+    const Vec3  *gravity_of   = gravity_of_material_.data();
     const double alpha        = settings_.local_damping;
     long         bad          = -1;
     double       max_speed_sq = 0.;
@@ -981,7 +1009,7 @@ namespace interlock::dem
     for (long i = 0; i < n_spheres; ++i)
     {
       const SphereSet::Motion motion = spheres_.motion[i];
-      Vec3 f = motion == SphereSet::Motion::free ? spheres_.mass[i] * g : Vec3{};
+      Vec3 f = motion == SphereSet::Motion::free ? spheres_.mass[i] * gravity_of[mat[i]] : Vec3{};
       Vec3 nf;
       for (std::uint32_t p = pair_offset[i]; p < pair_offset[i + 1]; ++p)
         if (pair_active[p])
@@ -1261,7 +1289,7 @@ namespace interlock::dem
         const double m = spheres_.mass[i];
         b.kinetic_translational += 0.5 * m * norm_square(spheres_.velocity[i]);
         b.kinetic_rotational += 0.5 / spheres_.inv_inertia[i] * norm_square(spheres_.angular_velocity[i]);
-        b.gravitational -= m * dot(settings_.gravity, spheres_.position[i]);
+        b.gravitational -= m * dot(gravity_of_material_[spheres_.material[i]], spheres_.position[i]);
       }
     for (std::size_t k = 0; k < bonds_.size(); ++k)
       if (bonds_.intact[k])

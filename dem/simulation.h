@@ -32,6 +32,13 @@ namespace interlock::dem
      * trajectory does not depend on it (see Simulation).
      */
     long min_spheres_for_threads = 2000;
+    /**
+     * Per sphere material: the weight of a free sphere is this × m g (missing entries: 1).
+     * Mass scaling — a material whose density is raised by S for a longer critical step, e.g.
+     * a geogrid of light spheres and stiff bonds — keeps its true weight with 1/S. Clumps
+     * always weigh m g.
+     */
+    std::vector<double> weight_factor;
   };
 
   /**
@@ -70,6 +77,12 @@ namespace interlock::dem
    * below 1 they answer a wall speed at once and can outweigh the springs, and the servo would
    * overshoot. With no contact the wall approaches at max_speed. Servos are settings, not part
    * of a saved state: set them again after load_state().
+   *
+   * A proportional servo lags a wall that must keep moving (a dilating specimen under the
+   * platen): the error that drives the speed v is v / G. With integral_time T_i > 0 the servo
+   * adds the integral term, v = G (e + (1/T_i) ∫ e dt), e = σ_measured − σ_target, which
+   * removes that lag; the integral is held while the speed is at its limit (no wind-up).
+   * T_i should be well above the proportional loop's time constant (≈ (Δt + η/k_n) / α).
    */
   struct WallServo
   {
@@ -80,6 +93,8 @@ namespace interlock::dem
     double        gain_factor   = 0.5; ///< α
     double        max_speed     = 0.1; ///< m/s
     double        wall_stiffness = 0.; ///< k_n (N/m) for Hertz–Mindlin (linear: the law's, with dashpots)
+    double        integral_time  = 0.; ///< T_i (s); 0: proportional only (the PFC servo)
+    double        integral       = 0.; ///< state of the integral term (Pa), kept by the Simulation
   };
 
   /** One active contact, for measurements (not for the time loop). */
@@ -193,6 +208,12 @@ namespace interlock::dem
     std::uint64_t n_neighbor_rebuilds() const { return n_rebuilds_; }
     std::size_t   n_candidate_pairs() const { return pair_partner_.size(); }
 
+    /**
+     * Change the time step (s) after setup(), e.g. to a fraction of critical_time_step(); checked
+     * against it as in setup(). Throws naming Simulation/Time step when too large.
+     */
+    void set_time_step(double time_step);
+
     /** Critical time step estimate (s) and a sentence saying where it comes from. */
     double      critical_time_step() const { return critical_step_; }
     std::string critical_time_step_origin() const { return critical_origin_; }
@@ -282,6 +303,7 @@ namespace interlock::dem
 
     ContactModel       contacts_;
     SimulationSettings settings_;
+    std::vector<Vec3>  gravity_of_material_; ///< weight_factor × gravity, per material (256)
     SphereSet          spheres_;
     ClumpSet           clumps_;
     std::vector<ClumpBody> shapes_;

@@ -180,6 +180,14 @@ namespace interlock::dem
     const double  d_max = p.diameters[order.front()];
     PlacementGrid grid(p.box_lo, gen_hi, 2. * max_bound * d_max);
     std::uint64_t next_id = 0;
+    AssertThrow(p.obstacle_centre.size() == p.obstacle_radius.size(),
+                ExcMessage("Specimen: obstacle centres and radii differ in number."));
+    for (std::size_t k = 0; k < p.obstacle_centre.size(); ++k)
+    {
+      const std::size_t i = sim->spheres().add(next_id++, p.obstacle_centre[k], p.obstacle_radius[k], p.density);
+      sim->spheres().fix(i);
+      grid.add(p.obstacle_centre[k], p.obstacle_radius[k]);
+    }
     double        mass = 0.;
     for (std::size_t k = 0; k < order.size(); ++k)
     {

@@ -30,6 +30,14 @@ namespace interlock::dem
     double rest_criterion = 1e-6;    ///< at rest when E_kin < this × N m̄ g d̄
     double max_time = 10.;           ///< s of simulated time for the whole preparation
     std::uint32_t seed = 1;          ///< positions, orientations and shape choice
+    /**
+     * Fixed spheres already in the box (m), e.g. a geogrid lying at the shear plane: grains are
+     * generated around them and deposited onto and through them, as the lab places a grid and
+     * fills the box over it. They stay in the prepared specimen as fixed spheres of material 0
+     * (global ids 0 … n − 1; the grains' ids follow).
+     */
+    std::vector<Vec3>   obstacle_centre;
+    std::vector<double> obstacle_radius;
   };
 
   /** What a preparation achieved. */

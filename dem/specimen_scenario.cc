@@ -115,7 +115,9 @@ namespace interlock::dem
   }
 
   SpecimenReport run_specimen_scenario(const SpecimenScenarioParameters &prm, const std::string &input_directory,
-                                       const std::string &used_parameters, std::ostream &log)
+                                       const std::string &used_parameters, std::ostream &log,
+                                       const std::vector<Vec3> &obstacle_centre,
+                                       const std::vector<double> &obstacle_radius)
   {
     const SpecimenInputParameters &in  = prm.specimen;
     const std::string             &dir = prm.simulation.output_directory;
@@ -176,6 +178,8 @@ namespace interlock::dem
       p.platen_speed        = in.platen_speed;
       p.max_time            = in.max_time;
       p.seed                = in.seed;
+      p.obstacle_centre     = obstacle_centre;
+      p.obstacle_radius     = obstacle_radius;
 
       SimulationSettings settings;
       settings.time_step        = prm.simulation.time_step;

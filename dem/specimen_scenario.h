@@ -54,11 +54,13 @@ namespace interlock::dem
    * specimen.h5 (the saved state, for other scenarios to start from), particles.vtu and
    * walls.vtu, grading.csv (the generated specimen sieved at the input's sieves) and
    * summary.txt (the report; written last, so its presence marks a complete run). On failure
-   * FAILED.txt says why. Relative file names are taken from @p input_directory.
+   * FAILED.txt says why. Relative file names are taken from @p input_directory. Fixed spheres
+   * already in the box (a geogrid) can be given: see SpecimenParameters::obstacle_centre.
    */
   SpecimenReport run_specimen_scenario(const SpecimenScenarioParameters &parameters,
                                        const std::string &input_directory, const std::string &used_parameters,
-                                       std::ostream &log);
+                                       std::ostream &log, const std::vector<Vec3> &obstacle_centre = {},
+                                       const std::vector<double> &obstacle_radius = {});
 } // namespace interlock::dem
 
 #endif

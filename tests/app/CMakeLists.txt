@@ -6,3 +6,5 @@ add_test(NAME app.specimen COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/specimen_runs.sh 
 set_tests_properties(app.specimen PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
 add_test(NAME app.geogrid_tensile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/geogrid_tensile_runs.sh $<TARGET_FILE:interlock> ${PROJECT_SOURCE_DIR})
 set_tests_properties(app.geogrid_tensile PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+add_test(NAME app.direct_shear COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/direct_shear_runs.sh $<TARGET_FILE:interlock> ${PROJECT_SOURCE_DIR})
+set_tests_properties(app.direct_shear PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 1800)

@@ -7,6 +7,8 @@
 #include <dem/measurements.h>
 #include <dem/particle_io.h>
 
+#include <deal.II/base/exceptions.h>
+
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -201,4 +203,28 @@ TEST(Measurements, ContactStressEqualsWallStressInStaticPack)
     EXPECT_LT(rel(sigma[a][a], wall), 0.02) << "axis " << a;
   }
   std::printf("kinetic energy at the end %.2e J\n", sim.energies().kinetic());
+}
+
+// Mass scaling with the true weight kept: a sphere of density S ρ with weight factor 1/S rests
+// on a floor with the force m g of the unscaled sphere (1e-9), and the energy balance, with
+// the scaled gravitational energy, closes to 1 % of what damping dissipated while it settled.
+TEST(Motion, WeightFactorKeepsTheTrueWeightOfAMassScaledSphere)
+{
+  const double r = 0.005, rho = 2000., scale = 50., g = 9.81;
+  SimulationSettings s = settings(1e-5, {0., 0., -g});
+  s.weight_factor      = {1. / scale};
+  s.local_damping      = 0.3;
+  Simulation sim(ContactModel::linear(linear_spring(1e5, 5e4, 0.5, 0.5), linear_spring(1e5, 5e4, 0.5, 0.5)), s);
+  sim.walls().push_back(floor_wall(0.));
+  sim.spheres().add(0, {0., 0., 0.99 * r}, r, scale * rho);
+  sim.setup();
+  sim.run_steps(200000);
+  EXPECT_LT(rel(-sim.walls()[0].force.z, sphere_mass(r, rho) * g), 1e-9);
+  const EnergyBalance e = sim.energies();
+  const double dissipated = e.dissipated_friction + e.dissipated_viscous + e.dissipated_local_damping;
+  std::printf("weight factor: balance error %.3g J of %.3g J dissipated\n", sim.energy_balance_error(), dissipated);
+  EXPECT_LT(std::abs(sim.energy_balance_error()) / dissipated, 1e-2);
+  SimulationSettings bad = s;
+  bad.weight_factor      = {-1.};
+  EXPECT_THROW(Simulation(sim.contact_model(), bad), dealii::ExceptionBase);
 }

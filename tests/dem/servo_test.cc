@@ -141,3 +141,38 @@ TEST(Servo, BadSettingsAreRejected)
   EXPECT_THROW(sim->set_servo(s), dealii::ExceptionBase);
   EXPECT_THROW(sim->servo_stress(3), dealii::ExceptionBase);
 }
+
+// A wall servoed against one sphere that moves towards it at constant speed v (held to that
+// velocity: no dashpot mass): to follow it the proportional servo needs the error
+// σ − σ_target = v / G with G = α A / (k_n Δt), the lag of the PFC servo (1e-6 of the closed
+// form); with the integral term (T_i = 100 Δt) the lag is gone (below 1e-4 of the target).
+TEST(Servo, IntegralTermRemovesTheLagBehindAMovingSpecimen)
+{
+  const double k = 1e5, dt = 1e-6, v = 0.01, r = 0.005, target = 2e4, alpha = 0.5;
+  for (const double integral_time : {0., 100. * dt})
+  {
+    Simulation sim(ContactModel::linear(linear_spring(k, k / 2, 0.), linear_spring(k, k / 2, 0.)), settings(dt));
+    sim.walls().push_back(Wall::parallelogram({-0.05, -0.05, r}, {0.05, -0.05, r}, {-0.05, 0.05, r}, "platen"));
+    sim.spheres().add(0, {0., 0., 0.}, r, 2000.);
+    sim.spheres().fix(0, {0., 0., v});
+    sim.setup();
+    WallServo servo;
+    servo.wall          = 0;
+    servo.axis          = {0., 0., 1.};
+    servo.target_stress = target;
+    servo.area          = 1e-4;
+    servo.gain_factor   = alpha;
+    servo.max_speed     = 1.;
+    servo.integral_time = integral_time;
+    sim.set_servo(servo);
+    sim.run_steps(20000);
+    const double lag = sim.servo_stress(0) - target;
+    std::printf("servo: T_i = %g s: sigma - target = %.6g Pa (P-only closed form %.6g Pa)\n", integral_time, lag,
+                v * k * dt / (alpha * servo.area));
+    EXPECT_NEAR(sim.walls()[0].velocity.z, v, 1e-9 * v);
+    if (integral_time == 0.)
+      EXPECT_LT(rel(lag, v * k * dt / (alpha * servo.area)), 1e-6);
+    else
+      EXPECT_LT(std::abs(lag) / target, 1e-4);
+  }
+}

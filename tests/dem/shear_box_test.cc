@@ -25,14 +25,23 @@ namespace
   }
 } // namespace
 
-// The seed's box, 300 × 300 × 200 mm: ten walls; the lower sides span 0–100 mm, the upper
-// sides 100 mm to 200 mm + clearance; the platen closes the top at 200 mm (exact).
+// The seed's box, 300 × 300 × 200 mm: twelve walls; the lower sides span 0–100 mm, the upper
+// sides 100 mm to 200 mm + clearance; the ledges lie in the shear plane outside the +x (lower)
+// and −x (upper) sides; the platen closes the top at 200 mm (exact).
 TEST(ShearBox, GeometryOfTheSeedBox)
 {
   Simulation       sim(ContactModel::linear(linear_spring(1e6, 5e5, 0.5), linear_spring(1e6, 5e5, 0.5)), settings(1e-6));
   ShearBoxGeometry g;
   const ShearBox   box = add_shear_box(sim, g);
-  ASSERT_EQ(sim.walls().size(), 10u);
+  ASSERT_EQ(sim.walls().size(), 12u);
+  for (const std::uint32_t w : {box.lower_ledge, box.upper_ledge})
+  {
+    EXPECT_EQ(z_extent(sim.walls()[w], false), 0.1);
+    EXPECT_EQ(z_extent(sim.walls()[w], true), 0.1);
+    EXPECT_NEAR(sim.walls()[w].area(), 0.05 * 0.3, 1e-15);
+  }
+  EXPECT_NEAR(sim.walls()[box.lower_ledge].centroid().x, 0.325, 1e-15);
+  EXPECT_NEAR(sim.walls()[box.upper_ledge].centroid().x, -0.025, 1e-15);
   EXPECT_EQ(g.shear_plane_z(), 0.1);
   for (const std::uint32_t w : box.lower)
   {

@@ -1,0 +1,915 @@
+#include <dem/bond_statistics.h>
+#include <dem/direct_shear.h>
+#include <dem/format.h>
+#include <dem/geogrid_model.h>
+#include <dem/granular_box.h>
+#include <dem/output.h>
+#include <dem/progress.h>
+#include <dem/run_directory.h>
+#include <dem/specimen.h>
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/utilities.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <set>
+#include <sstream>
+
+namespace interlock::dem
+{
+  using dealii::ExcMessage;
+  using dealii::ParameterHandler;
+  namespace Patterns = dealii::Patterns;
+  namespace fs       = std::filesystem;
+
+  namespace
+  {
+    std::vector<double> parse_doubles(const std::string &text)
+    {
+      std::vector<double> values;
+      for (const std::string &item : dealii::Utilities::split_string_list(text, ','))
+        values.push_back(dealii::Utilities::string_to_double(item));
+      return values;
+    }
+  } // namespace
+
+  GeogridSheet geogrid_sheet_in_box(const GeogridGeometry &geometry, const DirectShearParameters &sp,
+                                    const std::string &name)
+  {
+    const ShearBoxGeometry &g  = sp.box;
+    const double            rj = 0.5 * geometry.junction_sphere_diameter();
+    try
+    {
+      return build_geogrid_sheet(geometry, g.origin.x + rj, g.origin.x + g.length - rj, g.origin.y + rj,
+                                 g.origin.y + g.width - rj, g.shear_plane_z(), sp.clamp_width);
+    }
+    catch (const std::exception &e)
+    {
+      // The builder's own reason, without deal.II's file/line decoration.
+      std::string reason = e.what();
+      if (const auto at = reason.find("Additional information:"); at != std::string::npos)
+        reason = reason.substr(at + 23, reason.find("Stacktrace") - at - 23);
+      std::replace(reason.begin(), reason.end(), '\n', ' ');
+      for (std::size_t at; (at = reason.find("  ")) != std::string::npos;)
+        reason.erase(at, 1);
+      AssertThrow(false, ExcMessage("Geogrid " + name + " does not fit the shear box of " + fmt(1e3 * g.length) +
+                                    " x " + fmt(1e3 * g.width) + " mm (Direct shear/Box size):" + reason +
+                                    " Use a larger box or a geogrid of smaller pitch."));
+    }
+    return {};
+  }
+
+  void declare_direct_shear_parameters(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Direct shear");
+    prm.declare_entry("Box size", "300, 300, 200", Patterns::List(Patterns::Double(0.), 3, 3, ","),
+                      "Length (x, the shear direction), width and height of the shear box (mm); two "
+                      "equal halves. The seed study's box is 300 x 300 x 200 mm.");
+    prm.declare_entry("Clearance", "50", Patterns::Double(0.),
+                      "How far the upper half's sides reach above the box height (mm), room for dilation.");
+    prm.declare_entry("Specimen file", "", Patterns::Anything(),
+                      "A saved specimen (specimen.h5 of the specimen scenario) prepared in a box of the "
+                      "shear box's footprint. Empty: prepare one from subsection Specimen (its Box is "
+                      "replaced by the shear box) and save it as <output>/specimen/specimen.h5.");
+    prm.declare_entry("Configurations", "none, BG1, BG2, TG1",
+                      Patterns::List(Patterns::Selection("none|BG1|BG2|TG1|custom"), 1, 16, ","),
+                      "Tests to run on the specimen: unreinforced (none) or with a geogrid at the "
+                      "shear plane (presets of docs/geogrids.md, or custom: subsection Geogrid).");
+    prm.declare_entry("Normal stresses", "6.7", Patterns::List(Patterns::Double(), 1, 32, ","),
+                      "Normal stresses applied by the platen (kPa), each > 0; every configuration is run "
+                      "at each. The seed study: 6.7 to 45 kPa.");
+    prm.declare_entry("Shear speed", "10", Patterns::Double(),
+                      "Speed of the upper half (mm/s), > 0. The inertial number it gives is printed; "
+                      "above Maximum inertial number the run is refused.");
+    prm.declare_entry("Maximum shear strain", "0.1", Patterns::Double(0., 1.),
+                      "Shear strain (displacement / box length) at which the test ends; the seed: 10 %.");
+    prm.declare_entry("Record interval", "0.5", Patterns::Double(0.),
+                      "Shear displacement between rows of series.csv (mm); the lab logged every 1 mm.");
+    prm.declare_entry("Maximum consolidation time", "0.5", Patterns::Double(0.),
+                      "Simulated time allowed for the platen servo to bring the specimen to the normal "
+                      "stress before shearing (s).");
+    prm.declare_entry("Servo gain", "0.5", Patterns::Double(0., 1.),
+                      "alpha of the PFC-style platen servo (v = G (sigma - target), G = alpha A / (k N_c dt)).");
+    prm.declare_entry("Servo maximum speed", "50", Patterns::Double(0.), "Largest platen speed (mm/s).");
+    prm.declare_entry("Servo integral time", "0.002", Patterns::Double(0.),
+                      "Integral time T_i of the platen servo (s): v = G (e + int e dt / T_i) holds sigma_n "
+                      "while the specimen dilates; 0: proportional only (PFC), which lags by v / G.");
+    prm.declare_entry("Gap", "0", Patterns::Double(0.),
+                      "Gap between the halves (mm): the upper half's sides start this far above the shear "
+                      "plane so that the geogrid passes under them. 0: 1.25 x the largest junction sphere "
+                      "radius of the configured geogrids (the same for every test of a study).");
+    prm.declare_entry("Clamp width", "10", Patterns::Double(0.),
+                      "Geogrid spheres closer than this to the box sides (mm) are clamped to the lower half.");
+    prm.declare_entry("Geogrid mass scaling", "1", Patterns::Double(1.),
+                      "Factor S on the geogrid's density for a longer critical time step (light rib "
+                      "spheres on stiff bonds set it); the geogrid keeps its true weight (gravity x 1/S). "
+                      "Its effect on peak tau/sigma_n is checked in tests/app/direct_shear_runs.sh.");
+    prm.declare_entry("Geogrid normal stiffness", "1e6", Patterns::Double(0.),
+                      "Normal spring of grain-geogrid (and geogrid-geogrid) contacts (N/m).");
+    prm.declare_entry("Geogrid tangential stiffness", "5e5", Patterns::Double(0.),
+                      "Tangential spring of those contacts (N/m).");
+    prm.declare_entry("Geogrid friction", "0.5", Patterns::Double(0.), "Friction coefficient of those contacts.");
+    prm.declare_entry("Profile strains", "0.04, 0.05", Patterns::List(Patterns::Double(0., 1.), 0, 32, ","),
+                      "Shear strains at which the contact-force profile with depth is written (seed Fig. 6: 4-5 %).");
+    prm.declare_entry("Profile slice", "10", Patterns::Double(0.),
+                      "Slice thickness of the profile (mm); one slice is centred on the shear plane.");
+    prm.declare_entry("Snapshot strains", "0, 0.05, 0.1", Patterns::List(Patterns::Double(0., 1.), 0, 64, ","),
+                      "Shear strains at which VTU snapshots (grains, walls, bonds, contact forces) are written.");
+    prm.declare_entry("Shear band thickness", "0", Patterns::Double(0.),
+                      "Thickness (mm) over which the shear displacement is taken to act for the inertial "
+                      "number I = (v / t) D50 sqrt(rho / sigma_n); 0: 10 D50 of the grains.");
+    prm.declare_entry("Maximum inertial number", "0.1", Patterns::Double(0.),
+                      "Refuse shear speeds giving a larger inertial number (a warning is printed above 1e-3).");
+    prm.leave_subsection();
+  }
+
+  void DirectShearParameters::declare(ParameterHandler &prm) { declare_direct_shear_parameters(prm); }
+
+  void DirectShearParameters::parse(ParameterHandler &prm)
+  {
+    prm.enter_subsection("Direct shear");
+    const std::vector<double> size = parse_doubles(prm.get("Box size"));
+    box.length    = 1e-3 * size[0];
+    box.width     = 1e-3 * size[1];
+    box.height    = 1e-3 * size[2];
+    box.clearance = 1e-3 * prm.get_double("Clearance");
+    specimen_file = prm.get("Specimen file");
+    configurations  = dealii::Utilities::split_string_list(prm.get("Configurations"), ',');
+    normal_stresses = parse_doubles(prm.get("Normal stresses"));
+    for (double &s : normal_stresses)
+    {
+      AssertThrow(s > 0. && std::isfinite(s),
+                  ExcMessage("Direct shear/Normal stresses must all be > 0 kPa, got " + fmt(s) +
+                             " kPa. Give the compressive stress the platen applies, e.g. 6.7."));
+      s *= 1e3;
+    }
+    shear_speed = 1e-3 * prm.get_double("Shear speed");
+    AssertThrow(shear_speed > 0. && std::isfinite(shear_speed),
+                ExcMessage("Direct shear/Shear speed must be > 0 mm/s, got " + fmt(1e3 * shear_speed) + " mm/s."));
+    max_shear_strain = prm.get_double("Maximum shear strain");
+    AssertThrow(max_shear_strain > 0., ExcMessage("Direct shear/Maximum shear strain must be > 0."));
+    record_interval = 1e-3 * prm.get_double("Record interval");
+    AssertThrow(record_interval > 0., ExcMessage("Direct shear/Record interval must be > 0 mm."));
+    max_consolidation_time = prm.get_double("Maximum consolidation time");
+    servo_gain             = prm.get_double("Servo gain");
+    servo_max_speed        = 1e-3 * prm.get_double("Servo maximum speed");
+    servo_integral_time    = prm.get_double("Servo integral time");
+    gap                    = 1e-3 * prm.get_double("Gap");
+    clamp_width            = 1e-3 * prm.get_double("Clamp width");
+    geogrid_mass_scaling   = prm.get_double("Geogrid mass scaling");
+    geogrid_normal_stiffness     = prm.get_double("Geogrid normal stiffness");
+    geogrid_tangential_stiffness = prm.get_double("Geogrid tangential stiffness");
+    geogrid_friction             = prm.get_double("Geogrid friction");
+    profile_strains  = parse_doubles(prm.get("Profile strains"));
+    profile_slice    = 1e-3 * prm.get_double("Profile slice");
+    AssertThrow(profile_slice > 0., ExcMessage("Direct shear/Profile slice must be > 0 mm."));
+    snapshot_strains = parse_doubles(prm.get("Snapshot strains"));
+    shear_band_thickness = 1e-3 * prm.get_double("Shear band thickness");
+    max_inertial_number  = prm.get_double("Maximum inertial number");
+    prm.leave_subsection();
+    box.ledge = max_shear_strain * box.length + 0.01;
+    box.validate();
+  }
+
+  void DirectShearScenarioParameters::parse(ParameterHandler &prm)
+  {
+    simulation.parse(prm);
+    contact.parse(prm);
+    shear.parse(prm);
+    geogrid.parse(prm);
+    bond.parse(prm);
+    const double gap = shear.gap;
+    for (const std::string &config : shear.configurations)
+      if (config != "none")
+      {
+        GeogridInputParameters choice = geogrid;
+        choice.preset                 = config;
+        if (gap == 0.)
+          shear.gap = std::max(shear.gap, 1.25 * 0.5 * choice.geometry().junction_sphere_diameter());
+        geogrid_sheet_in_box(choice.geometry(), shear, config); // throws now if it does not fit
+      }
+    shear.box.gap = shear.gap;
+    shear.box.validate();
+    // The specimen entries matter only when a specimen is prepared here.
+    if (shear.specimen_file.empty())
+      specimen.parse(prm);
+  }
+
+  std::string configuration_name(const std::string &configuration)
+  {
+    return configuration == "none" ? std::string("unreinforced") : configuration;
+  }
+
+  std::string ShearTestCase::label() const
+  {
+    return configuration_name(geogrid) + "_" + fmt(1e-3 * normal_stress, "%g") + "kPa";
+  }
+
+  namespace
+  {
+    /** Capping (material 0) and geogrid (material 1) springs; walls as Contact/Walls for both. */
+    ContactModel shear_contact_model(const ContactParameters &contact, const DirectShearParameters &sp)
+    {
+      ContactModel m = make_contact_model(contact);
+      AssertThrow(m.kind == ContactLawKind::linear,
+                  ExcMessage("The direct shear scenario needs Contact/Law = linear (the grain-geogrid "
+                             "contacts are linear springs: Direct shear/Geogrid normal stiffness)."));
+      const LinearSpring cap = m.linear_sphere[0], wall = m.linear_wall[0];
+      LinearSpring       geo;
+      geo.normal_stiffness     = sp.geogrid_normal_stiffness;
+      geo.tangential_stiffness = sp.geogrid_tangential_stiffness;
+      geo.friction             = sp.geogrid_friction;
+      geo.damping              = cap.damping;
+      m.n_materials            = 2;
+      m.linear_sphere          = {cap, geo, geo, geo};
+      m.linear_wall            = {wall, wall};
+      return m;
+    }
+
+    /** Grain–grain contacts per grain (pairs of clumps touching, counted once). */
+    double grain_coordination(const Simulation &sim)
+    {
+      const SphereSet                                   &s = sim.spheres();
+      std::set<std::pair<std::uint64_t, std::uint64_t>> touching;
+      for (const ContactRecord &c : sim.contacts())
+        if (!c.is_wall && s.motion[c.sphere] == SphereSet::Motion::clump_member &&
+            s.motion[c.other] == SphereSet::Motion::clump_member)
+          touching.insert(std::minmax(s.body[c.sphere], s.body[c.other]));
+      return sim.clumps().size() == 0 ? 0. : 2. * touching.size() / sim.clumps().size();
+    }
+
+    /** Mass-weighted median equivalent diameter of the grains (m). */
+    double grain_d50(const Simulation &sim)
+    {
+      const ClumpSet          &c = sim.clumps();
+      std::vector<std::size_t> order(c.size());
+      std::iota(order.begin(), order.end(), 0);
+      auto d = [&](const std::size_t k) { return sim.clump_bodies()[c.shape[k]].equivalent_diameter(); };
+      std::sort(order.begin(), order.end(), [&](auto a, auto b) { return d(a) < d(b); });
+      const double total = std::accumulate(c.mass.begin(), c.mass.end(), 0.);
+      double       sum   = 0.;
+      for (const std::size_t k : order)
+        if ((sum += c.mass[k]) >= 0.5 * total)
+          return d(k);
+      return 0.;
+    }
+
+    struct Extent
+    {
+      Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+      void add(const Vec3 &p)
+      {
+        for (int k = 0; k < 3; ++k)
+          lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+      }
+    };
+
+    /** The specimen in the shear box: grains copied from the saved state, geogrid, walls. */
+    struct ShearSystem
+    {
+      std::unique_ptr<Simulation> sim;
+      ShearBox                    box;
+      PlacedGeogrid               geogrid;
+      bool                        has_geogrid = false;
+      std::size_t                 n_removed = 0;
+    };
+
+    ShearSystem build_shear_system(const DirectShearScenarioParameters &prm, const Simulation &saved,
+                                   const std::string &specimen_file, const ShearTestCase &test, const double dt)
+    {
+      const DirectShearParameters &sp = prm.shear;
+      const ShearBoxGeometry      &g  = sp.box;
+      SimulationSettings           settings;
+      settings.time_step        = dt;
+      settings.time_step_safety = prm.simulation.time_step_safety;
+      settings.gravity          = prm.simulation.gravity;
+      settings.local_damping    = prm.contact.local_damping;
+      settings.weight_factor    = {1., 1. / sp.geogrid_mass_scaling};
+
+      const Vec3 lo = g.origin, hi = g.origin + Vec3{g.length, g.width, g.height};
+      ShearSystem out;
+      // The geogrid first (grains that would intersect it are left out).
+      GeogridSheet sheet;
+      if (test.geogrid != "none")
+      {
+        GeogridInputParameters choice = prm.geogrid;
+        choice.preset                 = test.geogrid;
+        sheet                         = geogrid_sheet_in_box(choice.geometry(), sp, test.geogrid);
+        out.has_geogrid               = true;
+      }
+
+      // The saved box must be the shear box's footprint.
+      Extent walls;
+      for (const Wall &w : saved.walls())
+        for (unsigned int k = 0; k < w.n_vertices(); ++k)
+          walls.add(w.vertex(k));
+      const double tol = 1e-3 * std::max(g.length, g.width);
+      AssertThrow(std::abs(walls.lo.x - lo.x) < tol && std::abs(walls.hi.x - hi.x) < tol &&
+                    std::abs(walls.lo.y - lo.y) < tol && std::abs(walls.hi.y - hi.y) < tol &&
+                    std::abs(walls.lo.z - lo.z) < tol,
+                  ExcMessage("Direct shear/Specimen file '" + specimen_file + "' was prepared in a box from (" +
+                             fmt(1e3 * walls.lo.x) + ", " + fmt(1e3 * walls.lo.y) + ", " + fmt(1e3 * walls.lo.z) +
+                             ") to (" + fmt(1e3 * walls.hi.x) + ", " + fmt(1e3 * walls.hi.y) +
+                             ") mm, not in the shear box's footprint 0..." + fmt(1e3 * g.length) + " x 0..." +
+                             fmt(1e3 * g.width) + " mm (Direct shear/Box size). Prepare it with Specimen/Box = 0, "
+                             "0, 0, " + fmt(g.length) + ", " + fmt(g.width) + ", " + fmt(g.height) +
+                             " (m), or leave Direct shear/Specimen file empty to prepare one here."));
+      AssertThrow(saved.clumps().size() > 0,
+                  ExcMessage("Direct shear/Specimen file '" + specimen_file + "' holds no grains (clumps)."));
+      Extent grains;
+      for (std::size_t i = 0; i < saved.spheres().size(); ++i)
+      {
+        const double r = saved.spheres().radius[i];
+        grains.add(saved.spheres().position[i] + Vec3{r, r, r});
+        grains.add(saved.spheres().position[i] - Vec3{r, r, r});
+      }
+      AssertThrow(grains.hi.z <= hi.z + g.clearance && grains.hi.z > g.shear_plane_z() + 0.25 * g.height,
+                  ExcMessage("Direct shear/Specimen file '" + specimen_file + "': the grains reach " +
+                             fmt(1e3 * (grains.hi.z - lo.z)) + " mm high; the shear box (Direct shear/Box size) is " +
+                             fmt(1e3 * g.height) + " mm high with " + fmt(1e3 * g.clearance) +
+                             " mm clearance. Prepare a specimen of the box's height."));
+
+      out.sim = std::make_unique<Simulation>(shear_contact_model(prm.contact, sp), settings);
+      Simulation &sim = *out.sim;
+
+      double r_geo = 0.;
+      for (const double r : sheet.radius)
+        r_geo = std::max(r_geo, r);
+
+      const SphereSet                 &s = saved.spheres();
+      const ClumpSet                  &c = saved.clumps();
+      std::map<std::uint32_t, std::uint32_t> shape_of;
+      std::uint64_t                    next_id = 0;
+      for (std::size_t k = 0; k < c.size(); ++k)
+      {
+        bool intersects = false;
+        for (std::uint32_t m = c.member_offset[k]; m < c.member_offset[k + 1] && !intersects; ++m)
+        {
+          const std::uint32_t i = c.member[m];
+          if (std::abs(s.position[i].z - g.shear_plane_z()) >= s.radius[i] + r_geo)
+            continue;
+          // Touching is not intersecting: a grain deposited onto the grid overlaps it by its
+          // contact's δ; setup() accepts up to settings.max_initial_overlap of the smaller radius.
+          for (std::size_t j = 0; j < sheet.n_spheres() && !intersects; ++j)
+          {
+            const double reach = s.radius[i] + sheet.radius[j] -
+                                 0.5 * settings.max_initial_overlap * std::min(s.radius[i], sheet.radius[j]);
+            intersects = norm_square(s.position[i] - sheet.centre[j]) < reach * reach;
+          }
+        }
+        if (intersects)
+        {
+          ++out.n_removed;
+          continue;
+        }
+        const std::uint32_t shape = c.shape[k];
+        if (!shape_of.count(shape))
+          shape_of[shape] = sim.add_clump_body(saved.clump_bodies()[shape]);
+        const ClumpBody &body = saved.clump_bodies()[shape];
+        sim.add_clump(shape_of[shape], c.mass[k] / body.solid_volume, c.position[k], c.orientation[k], next_id);
+        next_id += body.member_offset.size();
+      }
+
+      ShearBoxGeometry geometry = g;
+      out.box                   = add_shear_box(sim, geometry);
+      Wall &platen              = sim.walls()[out.box.platen];
+      platen.translate({0., 0., grains.hi.z - platen.vertex(0).z});
+
+      if (out.has_geogrid)
+      {
+        const std::uint8_t law = sim.add_bond_law(prm.bond.law());
+        out.geogrid = add_geogrid(sim, sheet, prm.geogrid.density * sp.geogrid_mass_scaling, law, 1, next_id, 1);
+        attach_geogrid_edges(sim, out.geogrid, sheet, out.box.lower[0]);
+      }
+      return out;
+    }
+
+    /** Wall readings averaged over an interval: a load cell's reading, not one step's force. */
+    struct WallReadings
+    {
+      double tau_upper = 0., tau_lower = 0., sigma_platen = 0., sigma_bottom = 0.;
+      int    n = 0;
+      void   add(const Simulation &sim, const ShearBox &box)
+      {
+        const double A = box.geometry.length * box.geometry.width;
+        tau_upper += -box.upper_half_force_x(sim) / A;
+        tau_lower += box.lower_half_force_x(sim) / A;
+        sigma_platen += sim.servo_stress(box.platen);
+        sigma_bottom += -sim.walls()[box.bottom].force.z / A;
+        ++n;
+      }
+      WallReadings mean() const
+      {
+        WallReadings m = *this;
+        if (n > 0)
+          m.tau_upper /= n, m.tau_lower /= n, m.sigma_platen /= n, m.sigma_bottom /= n;
+        return m;
+      }
+    };
+
+    /** Run @p n_steps in up to @p n_samples pieces, reading the walls after each. */
+    WallReadings run_sampled(Simulation &sim, const ShearBox &box, const std::uint64_t n_steps, const int n_samples)
+    {
+      WallReadings       r;
+      const std::uint64_t piece = std::max<std::uint64_t>(1, n_steps / n_samples);
+      std::uint64_t       done  = 0;
+      while (done < n_steps)
+      {
+        const std::uint64_t now = std::min(piece, n_steps - done);
+        sim.run_steps(now);
+        done += now;
+        r.add(sim, box);
+      }
+      return r.mean();
+    }
+
+    ShearRecord measure(const Simulation &sim, const ShearBox &box, const double z0, const bool has_geogrid,
+                        const WallReadings &readings)
+    {
+      const ShearBoxGeometry &g = box.geometry;
+      const double            A = g.length * g.width;
+      ShearRecord             r;
+      r.time               = sim.time();
+      r.shear_displacement = box.shear_displacement(sim);
+      r.shear_strain       = r.shear_displacement / g.length;
+      r.tau_upper          = readings.tau_upper;
+      r.tau_lower          = readings.tau_lower;
+      r.sigma_platen       = readings.sigma_platen;
+      const double z_platen = sim.walls()[box.platen].vertex(0).z;
+      r.normal_strain      = (z_platen - z0) / g.height;
+      // Weight of the grains above the shear plane now, per area of the plane.
+      double weight = 0.;
+      for (std::size_t k = 0; k < sim.clumps().size(); ++k)
+        if (sim.clumps().position[k].z > g.shear_plane_z())
+          weight += sim.clumps().mass[k];
+      r.sigma_plane  = r.sigma_platen + weight * norm(sim.settings().gravity) / A;
+      r.coordination = grain_coordination(sim);
+      const Box everything{g.origin - Vec3{g.ledge + 1., 1., 1.}, g.origin + Vec3{g.length + g.ledge + 1., g.width + 1., g.height + g.clearance + 1.}};
+      r.fabric = fabric_tensor(sim, everything);
+      // Volume average over the specimen (A × its height), from all bodies' contacts.
+      const Tensor3 stress   = contact_stress(sim, everything);
+      r.contact_stress_zz    = stress[2][2] * everything.volume() / (A * (z_platen - g.origin.z));
+      WallReadings now;
+      now.add(sim, box);
+      r.boundary_stress_zz = 0.5 * (now.sigma_platen + now.sigma_bottom); // the same instant as the contacts
+      if (has_geogrid)
+        for (const BondGroupStatistics &b : bond_group_statistics(sim))
+          if (b.group == 1)
+          {
+            r.bond_mean_force = b.mean_force;
+            r.bond_max_force  = b.max_force;
+            r.rib_max_strain  = b.max_rib_strain;
+            r.n_broken_bonds  = b.n_broken;
+          }
+      r.energies     = sim.energies();
+      r.energy_error = sim.energy_balance_error();
+      return r;
+    }
+
+    void write_series(const std::string &path, const ShearTestResult &res, const ShearBoxGeometry &g)
+    {
+      std::ofstream out(path);
+      AssertThrow(out, ExcMessage("Cannot write '" + path + "'."));
+      out << "# Interlock direct shear test " << res.test.label() << ": box " << fmt(1e3 * g.length) << " x "
+          << fmt(1e3 * g.width) << " x " << fmt(1e3 * g.height) << " mm, shear plane at z = "
+          << fmt(1e3 * g.shear_plane_z()) << " mm\n"
+          << "# shear_strain = dx / L (L = " << fmt(1e3 * g.length) << " mm); normal_strain = dz / H (H = "
+          << fmt(1e3 * g.height) << " mm), dilation positive, dz of the platen since the start of shearing\n"
+          << "# tau = -F_x(upper half) / A (A = L x W, constant); tau_lower = F_x(lower half, with the geogrid "
+             "clamps) / A, the check\n"
+          << "# sigma_n_platen = measured platen stress (the applied stress: tau_over_sigma_n uses it); "
+             "sigma_n_plane = platen + weight of the grains above the shear plane / A\n"
+          << "# tau, tau_lower and sigma_n_platen are means of 20 readings over each record interval (as a load "
+             "cell reads); the other columns are read at the end of the interval\n"
+          << "# fabric F_ij = (1/N_c) sum n_i n_j over all sphere contacts (z vertical: the seed's F_11 is F_zz)\n"
+          << "# coordination = grain-grain contacts per grain; contact_stress_zz from contacts over the specimen "
+             "volume, boundary_stress_zz = mean of platen and bottom\n";
+      out << "shear_displacement_mm,shear_strain,tau_kPa,tau_lower_kPa,sigma_n_platen_kPa,sigma_n_plane_kPa,"
+             "tau_over_sigma_n,tau_over_sigma_n_plane,normal_strain,coordination,F_xx,F_yy,F_zz,F_xy,F_xz,F_yz,"
+             "contact_stress_zz_kPa,boundary_stress_zz_kPa,bond_mean_force_N,bond_max_force_N,rib_max_strain,"
+             "broken_bonds,E_kinetic_J,E_elastic_J,E_bond_J,D_friction_J,D_viscous_J,D_local_J,W_walls_J,"
+             "energy_error_J,time_s\n";
+      out.precision(8);
+      for (const ShearRecord &r : res.series)
+      {
+        const EnergyBalance &e = r.energies;
+        out << 1e3 * r.shear_displacement << ',' << r.shear_strain << ',' << 1e-3 * r.tau_upper << ','
+            << 1e-3 * r.tau_lower << ',' << 1e-3 * r.sigma_platen << ',' << 1e-3 * r.sigma_plane << ','
+            << r.tau_upper / r.sigma_platen << ',' << r.tau_upper / r.sigma_plane << ',' << r.normal_strain << ','
+            << r.coordination << ',' << r.fabric[0][0] << ',' << r.fabric[1][1] << ',' << r.fabric[2][2] << ','
+            << r.fabric[0][1] << ',' << r.fabric[0][2] << ',' << r.fabric[1][2] << ',' << 1e-3 * r.contact_stress_zz
+            << ',' << 1e-3 * r.boundary_stress_zz << ',' << r.bond_mean_force << ',' << r.bond_max_force << ','
+            << r.rib_max_strain << ',' << r.n_broken_bonds << ',' << e.kinetic() << ',' << e.elastic << ','
+            << e.bond_elastic << ',' << e.dissipated_friction << ',' << e.dissipated_viscous << ','
+            << e.dissipated_local_damping << ',' << e.work_by_walls << ',' << r.energy_error << ',' << r.time << '\n';
+      }
+    }
+
+    void write_profiles(const std::string &path, const ShearTestResult &res, const double z_plane)
+    {
+      std::ofstream out(path);
+      AssertThrow(out, ExcMessage("Cannot write '" + path + "'."));
+      out << "# Mean and largest normal force of sphere contacts (grain-grain and grain-geogrid) by the height "
+             "of the contact point, test "
+          << res.test.label() << "\n"
+          << "shear_strain,z_mm,height_above_plane_mm,mean_normal_force_N,max_normal_force_N,n_contacts\n";
+      for (const ShearProfile &p : res.profiles)
+        for (std::size_t k = 0; k < p.profile.z_centre.size(); ++k)
+          out << p.shear_strain << ',' << 1e3 * p.profile.z_centre[k] << ',' << 1e3 * (p.profile.z_centre[k] - z_plane)
+              << ',' << p.profile.mean_normal_force[k] << ',' << p.profile.max_normal_force[k] << ','
+              << p.profile.n_contacts[k] << '\n';
+    }
+
+    /** Features of the τ/σ_n and normal strain curves (see ShearTestResult). */
+    void evaluate(ShearTestResult &res, const double record_interval, const double max_strain, const double height)
+    {
+      const auto &s = res.series;
+      if (s.empty())
+        return;
+      std::size_t peak = 0;
+      for (std::size_t k = 0; k < s.size(); ++k)
+        if (s[k].ratio() > s[peak].ratio())
+          peak = k;
+      res.peak_ratio     = s[peak].ratio();
+      res.strain_at_peak = s[peak].shear_strain;
+      double sum = 0.;
+      int    n   = 0;
+      for (const ShearRecord &r : s)
+        if (r.shear_strain >= 0.8 * max_strain)
+          sum += r.ratio(), ++n;
+      res.residual_ratio = n ? sum / n : s.back().ratio();
+      const std::size_t lag = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(1e-3 / record_interval - 1e-9)));
+      for (std::size_t k = 0; k < s.size(); ++k)
+      {
+        res.max_dilation = std::max(res.max_dilation, s[k].normal_strain);
+        if (k + lag < s.size())
+        {
+          const double dz = (s[k + lag].normal_strain - s[k].normal_strain) * height;
+          const double dx = s[k + lag].shear_displacement - s[k].shear_displacement;
+          if (dx > 0.)
+            res.peak_dilation_angle = std::max(res.peak_dilation_angle, std::atan2(dz, dx) * 180. / M_PI);
+        }
+      }
+      double err_sum = 0.;
+      int    n_err   = 0;
+      for (const ShearRecord &r : s)
+        if (r.shear_strain > 0.005)
+        {
+          const double e = std::abs(r.sigma_platen - res.test.normal_stress) / res.test.normal_stress;
+          res.servo_error = std::max(res.servo_error, e);
+          err_sum += e, ++n_err;
+        }
+      res.servo_mean_error = n_err ? err_sum / n_err : 0.;
+      // Checks around the peak, averaged over ±1 mm of shear (single records are noisy).
+      double up = 0., low = 0., cs = 0., bs = 0.;
+      for (std::size_t k = (peak > lag ? peak - lag : 0); k <= std::min(s.size() - 1, peak + lag); ++k)
+        up += s[k].tau_upper, low += s[k].tau_lower, cs += s[k].contact_stress_zz, bs += s[k].boundary_stress_zz;
+      res.tau_mismatch = std::abs(up - low) / std::abs(up);
+      res.stress_check = std::abs(cs - bs) / std::abs(bs);
+      const double work = std::abs(s.back().energies.work_by_walls);
+      res.energy_error  = work > 0. ? std::abs(s.back().energy_error) / work : 0.;
+    }
+
+    std::string summary_text(const ShearTestResult &r)
+    {
+      std::ostringstream out;
+      out << "test " << r.test.label() << ": " << r.n_grains << " grains (" << r.n_removed_grains
+          << " left out where the geogrid lies), geogrid " << r.n_geogrid_spheres << " spheres, " << r.n_geogrid_bonds
+          << " bonds; time step " << fmt(r.time_step) << " s\n"
+          << "  D50 of the grains " << fmt(1e3 * r.d50) << " mm, inertial number " << fmt(r.inertial_number)
+          << (r.inertial_number > 1e-3 ? " (above 1e-3: not quasi-static)" : " (quasi-static: < 1e-3)") << "\n"
+          << "  peak tau/sigma_n " << fmt(r.peak_ratio, "%.4f") << " at shear strain " << fmt(100. * r.strain_at_peak)
+          << " %, residual (last 20 %) " << fmt(r.residual_ratio, "%.4f") << "\n"
+          << "  max normal strain (dilation) " << fmt(100. * r.max_dilation) << " %, peak dilation angle "
+          << fmt(r.peak_dilation_angle) << " deg\n"
+          << "  weight of the upper grains adds " << fmt(1e-3 * r.upper_weight_stress) << " kPa on the shear plane ("
+          << fmt(100. * r.upper_weight_stress / r.test.normal_stress) << " % of sigma_n)\n"
+          << "  checks: servo sigma_n error max " << fmt(100. * r.servo_error) << " % (mean "
+          << fmt(100. * r.servo_mean_error) << " %) after 0.5 % strain; tau upper vs lower "
+          << fmt(100. * r.tau_mismatch) << " %; contact vs boundary stress " << fmt(100. * r.stress_check)
+          << " % (5 % allowed); energy balance " << fmt(100. * r.energy_error) << " % of the wall work\n"
+          << "  wall time " << fmt(r.wall_seconds) << " s\n";
+      return out.str();
+    }
+  } // namespace
+
+  ShearTestResult run_direct_shear_test(const DirectShearScenarioParameters &prm, const std::string &specimen_file,
+                                        const ShearTestCase &test, const std::string &directory, std::ostream &log)
+  {
+    const auto                   start = std::chrono::steady_clock::now();
+    const DirectShearParameters &sp    = prm.shear;
+    const ShearBoxGeometry      &g     = sp.box;
+    const double                 A     = g.length * g.width;
+    AssertThrow(test.normal_stress > 0.,
+                ExcMessage("Direct shear/Normal stresses must be > 0 kPa, got " + fmt(1e-3 * test.normal_stress) + "."));
+    AssertThrow(fs::exists(specimen_file),
+                ExcMessage("Direct shear/Specimen file '" + specimen_file + "' does not exist. Prepare one with "
+                           "the specimen scenario, or leave the entry empty."));
+
+    ShearTestResult res;
+    res.test = test;
+
+    // The saved specimen, read once.
+    SimulationSettings probe;
+    probe.time_step = 1e-30;
+    probe.gravity   = prm.simulation.gravity;
+    Simulation saved(shear_contact_model(prm.contact, sp), probe);
+    saved.load_state(specimen_file);
+
+    ShearSystem system = build_shear_system(prm, saved, specimen_file, test, 1e-30);
+    Simulation &sim    = *system.sim;
+    sim.setup();
+    const double dt = prm.simulation.time_step;
+    sim.set_time_step(dt);
+    res.time_step        = dt;
+    res.n_grains         = sim.clumps().size();
+    res.n_removed_grains = system.n_removed;
+    res.n_geogrid_spheres = system.geogrid.n_spheres;
+    res.n_geogrid_bonds   = system.geogrid.n_bonds;
+    res.d50               = grain_d50(sim);
+
+    // Inertial number of the shear, refused above the limit before anything runs.
+    const double rho  = sim.clumps().mass[0] / sim.clump_bodies()[sim.clumps().shape[0]].solid_volume;
+    const double band = sp.shear_band_thickness > 0. ? sp.shear_band_thickness : 10. * res.d50;
+    res.inertial_number = sp.shear_speed / band * res.d50 * std::sqrt(rho / test.normal_stress);
+    AssertThrow(res.inertial_number <= sp.max_inertial_number,
+                ExcMessage("Direct shear/Shear speed = " + fmt(1e3 * sp.shear_speed) + " mm/s gives an inertial number I = " +
+                           fmt(res.inertial_number) + " at sigma_n = " + fmt(1e-3 * test.normal_stress) +
+                           " kPa (D50 " + fmt(1e3 * res.d50) + " mm, shear band " + fmt(1e3 * band) +
+                           " mm), above Direct shear/Maximum inertial number = " + fmt(sp.max_inertial_number) +
+                           ": the test would be dynamic. Lower the shear speed (quasi-static: I < 1e-3)."));
+    log << "direct shear " << test.label() << ": " << res.n_grains << " grains (" << sim.spheres().size()
+        << " spheres)";
+    if (system.has_geogrid)
+      log << ", geogrid " << res.n_geogrid_spheres << " spheres / " << res.n_geogrid_bonds << " bonds ("
+          << system.n_removed << " grains left out where it lies)";
+    log << "; time step " << fmt(dt) << " s (" << sim.critical_time_step_origin() << "), inertial number "
+        << fmt(res.inertial_number) << '\n';
+    const double h0 = sim.walls()[system.box.platen].vertex(0).z - g.origin.z;
+    if (std::abs(h0 - g.height) > 0.05 * g.height)
+      log << "direct shear: warning: the specimen is " << fmt(1e3 * h0) << " mm high in a " << fmt(1e3 * g.height)
+          << " mm box: the shear plane is not at its mid-height (prepare more grains: Specimen/Estimated porosity)\n";
+    if (res.inertial_number > 1e-3)
+      log << "direct shear: warning: inertial number " << fmt(res.inertial_number)
+          << " > 1e-3: not quasi-static; lower Direct shear/Shear speed for a rate-independent result\n";
+
+    std::vector<std::string> results;
+    if (!directory.empty())
+    {
+      results = {"series.csv", "profiles.csv"};
+      start_run_directory(directory, results, "");
+      fs::remove(fs::path(directory) / "used_parameters.prm");
+    }
+    try
+    {
+      // Consolidation: the platen servo brings the specimen to sigma_n.
+      WallServo servo;
+      servo.wall          = system.box.platen;
+      servo.axis          = {0., 0., 1.};
+      servo.target_stress = test.normal_stress;
+      servo.area          = A;
+      servo.gain_factor   = sp.servo_gain;
+      servo.max_speed     = sp.servo_max_speed;
+      servo.integral_time = sp.servo_integral_time;
+      sim.set_servo(servo);
+      const std::uint64_t block   = std::max<std::uint64_t>(50, static_cast<std::uint64_t>(2e-3 / dt));
+      int                 settled = 0;
+      while (settled < 3 || sim.time() < 0.01)
+      {
+        const double e = std::abs(run_sampled(sim, system.box, block, 20).sigma_platen - test.normal_stress) /
+                         test.normal_stress;
+        settled = e < 0.02 ? settled + 1 : 0;
+        AssertThrow(sim.time() <= sp.max_consolidation_time,
+                    ExcMessage("Direct shear " + test.label() + ": the platen servo did not hold sigma_n within 2 % "
+                               "(mean over 2 ms) within Direct shear/Maximum consolidation time = " + fmt(sp.max_consolidation_time) +
+                               " s (error now " + fmt(100. * e) + " %). Raise it, or Direct shear/Servo maximum speed."));
+      }
+      log << "direct shear " << test.label() << ": consolidated at sigma_n " << fmt(1e-3 * sim.servo_stress(system.box.platen))
+          << " kPa after " << fmt(sim.time()) << " s\n";
+
+      const double z0 = sim.walls()[system.box.platen].vertex(0).z;
+      double       upper = 0.;
+      for (std::size_t k = 0; k < sim.clumps().size(); ++k)
+        if (sim.clumps().position[k].z > g.shear_plane_z())
+          upper += sim.clumps().mass[k];
+      res.upper_weight_stress = upper * norm(prm.simulation.gravity) / A;
+
+      // Shearing.
+      system.box.set_shear_velocity(sim, sp.shear_speed);
+      const std::uint64_t per_record =
+        std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(sp.record_interval / (sp.shear_speed * dt))));
+      const double        x_end     = sp.max_shear_strain * g.length;
+      const std::uint64_t n_records = static_cast<std::uint64_t>(std::ceil(x_end / (sp.shear_speed * dt * per_record) - 1e-9));
+      ProgressReporter    progress(log, n_records * per_record, prm.simulation.progress, "direct shear " + test.label());
+      std::unique_ptr<VtuSeriesWriter> snapshots;
+      if (!directory.empty())
+      {
+        snapshots = std::make_unique<VtuSeriesWriter>(directory);
+        snapshots->set_write_contacts(true);
+      }
+      std::vector<double> profile_at = sp.profile_strains, snapshot_at = sp.snapshot_strains;
+      std::sort(profile_at.begin(), profile_at.end());
+      std::sort(snapshot_at.begin(), snapshot_at.end());
+      std::size_t next_profile = 0, next_snapshot = 0;
+      // Slices aligned so that one is centred on the shear plane.
+      const double       h  = sp.profile_slice;
+      const unsigned int below = static_cast<unsigned int>(std::floor((g.shear_plane_z() - g.origin.z) / h - 0.5));
+      const double       z_lo  = g.shear_plane_z() - (below + 0.5) * h;
+      const unsigned int n_slices = 2 * below + 1 + static_cast<unsigned int>(std::ceil(g.clearance / h));
+      for (std::uint64_t k = 0; k <= n_records; ++k)
+      {
+        WallReadings readings;
+        if (k > 0)
+          readings = run_sampled(sim, system.box, per_record, 20);
+        else
+          readings.add(sim, system.box);
+        progress.update(k * per_record);
+        const ShearRecord r = measure(sim, system.box, z0, system.has_geogrid, readings);
+        res.series.push_back(r);
+        while (next_profile < profile_at.size() && r.shear_strain >= profile_at[next_profile] - 1e-9)
+        {
+          res.profiles.push_back({r.shear_strain, force_profile(sim, z_lo, z_lo + n_slices * h, n_slices)});
+          ++next_profile;
+        }
+        while (next_snapshot < snapshot_at.size() && r.shear_strain >= snapshot_at[next_snapshot] - 1e-9)
+        {
+          if (snapshots)
+            snapshots->write(sim);
+          ++next_snapshot;
+        }
+      }
+      progress.finish();
+      evaluate(res, sp.record_interval, sp.max_shear_strain, g.height);
+      res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+      if (!directory.empty())
+      {
+        write_series((fs::path(directory) / "series.csv").string(), res, g);
+        write_profiles((fs::path(directory) / "profiles.csv").string(), res, g.shear_plane_z());
+        std::ofstream summary(fs::path(directory) / "summary.txt");
+        summary << "# Interlock direct shear test: complete\n" << summary_text(res);
+      }
+      log << summary_text(res);
+      return res;
+    }
+    catch (const std::exception &e)
+    {
+      if (!directory.empty())
+        mark_run_failed(directory, results, "direct shear test " + test.label(), e.what());
+      throw;
+    }
+  }
+
+  ShearTestComparison compare_to_unreinforced(const ShearTestResult &test, const ShearTestResult *unreinforced,
+                                              const double shear_plane_z)
+  {
+    ShearTestComparison out;
+    auto nearest_5 = [](const ShearTestResult &r) -> const ShearProfile * {
+      const ShearProfile *best = nullptr;
+      for (const ShearProfile &p : r.profiles)
+        if (!best || std::abs(p.shear_strain - 0.05) < std::abs(best->shear_strain - 0.05))
+          best = &p;
+      return best;
+    };
+    const ShearProfile *mine = nearest_5(test);
+    std::size_t         plane = 0;
+    if (mine)
+    {
+      for (std::size_t k = 0; k < mine->profile.z_centre.size(); ++k)
+        if (std::abs(mine->profile.z_centre[k] - shear_plane_z) < std::abs(mine->profile.z_centre[plane] - shear_plane_z))
+          plane = k;
+      out.interface_force = mine->profile.mean_normal_force[plane];
+    }
+    if (!unreinforced || unreinforced == &test)
+    {
+      out.efficiency = 1.;
+      return out;
+    }
+    out.efficiency = unreinforced->peak_ratio > 0. ? test.peak_ratio / unreinforced->peak_ratio : 0.;
+    const ShearProfile *ref = nearest_5(*unreinforced);
+    if (!mine || !ref || ref->profile.z_centre.size() != mine->profile.z_centre.size())
+      return out;
+    auto raised = [&](const std::size_t k) {
+      return mine->profile.mean_normal_force[k] > 1.1 * ref->profile.mean_normal_force[k];
+    };
+    if (!raised(plane))
+      return out;
+    std::size_t up = plane, down = plane;
+    while (up + 1 < mine->profile.z_centre.size() && raised(up + 1))
+      ++up;
+    while (down > 0 && raised(down - 1))
+      --down;
+    out.zone_depth = std::max(mine->profile.z_centre[up] - shear_plane_z, shear_plane_z - mine->profile.z_centre[down]);
+    return out;
+  }
+
+  std::vector<ShearTestResult> run_direct_shear_scenario(const DirectShearScenarioParameters &prm,
+                                                         const std::string &input_directory,
+                                                         const std::string &used_parameters, std::ostream &log)
+  {
+    const std::string              &dir     = prm.simulation.output_directory;
+    const std::vector<std::string>  results = {"summary.csv", "summary.md"};
+    start_run_directory(dir, results, used_parameters);
+    try
+    {
+      set_threads(prm.simulation.threads);
+      std::string specimen = prm.shear.specimen_file;
+      if (!specimen.empty())
+      {
+        fs::path p(specimen);
+        if (p.is_relative() && !fs::exists(p) && !input_directory.empty())
+          p = fs::path(input_directory) / p;
+        specimen = p.string();
+        AssertThrow(fs::exists(specimen), ExcMessage("Direct shear/Specimen file '" + prm.shear.specimen_file +
+                                                     "' does not exist (looked in the working directory and next to "
+                                                     "the input file)."));
+      }
+      // One specimen per configuration, prepared with its geogrid in place (the grains are
+      // deposited onto and through it, as the lab fills the box over the grid), each serving
+      // every normal stress; or the given file for all (grains crossing a geogrid are then
+      // left out).
+      std::map<std::string, std::string> specimen_of;
+      for (const std::string &config : prm.shear.configurations)
+      {
+        if (!specimen.empty())
+        {
+          specimen_of[config] = specimen;
+          continue;
+        }
+        SpecimenScenarioParameters sp;
+        sp.simulation                  = prm.simulation;
+        sp.simulation.output_directory = (fs::path(dir) / ("specimen_" + configuration_name(config))).string();
+        sp.contact                = prm.contact;
+        sp.specimen               = prm.specimen;
+        const ShearBoxGeometry &g = prm.shear.box;
+        sp.specimen.box           = {g.origin, g.origin + Vec3{g.length, g.width, g.height}};
+        GeogridSheet sheet;
+        if (config != "none")
+        {
+          GeogridInputParameters choice = prm.geogrid;
+          choice.preset                 = config;
+          sheet                         = geogrid_sheet_in_box(choice.geometry(), prm.shear, config);
+        }
+        log << "direct shear: preparing the " << configuration_name(config) << " specimen in the shear box's footprint" << (config == "none" ? "" : ", the geogrid in place") << '\n';
+        run_specimen_scenario(sp, input_directory, used_parameters, log, sheet.centre, sheet.radius);
+        specimen_of[config] = (fs::path(sp.simulation.output_directory) / "specimen.h5").string();
+      }
+
+      std::vector<ShearTestResult> all;
+      for (const double sigma : prm.shear.normal_stresses)
+        for (const std::string &config : prm.shear.configurations)
+        {
+          const ShearTestCase test{config, sigma};
+          all.push_back(run_direct_shear_test(prm, specimen_of[config], test, (fs::path(dir) / test.label()).string(), log));
+        }
+
+      // The table.
+      std::ofstream csv(fs::path(dir) / "summary.csv"), md(fs::path(dir) / "summary.md");
+      csv << "test,geogrid,sigma_n_kPa,peak_tau_over_sigma_n,strain_at_peak,residual_tau_over_sigma_n,max_dilation,"
+             "peak_dilation_angle_deg,efficiency_alpha,interface_force_N,zone_depth_mm,servo_error_max,"
+             "tau_upper_lower_mismatch,stress_check,inertial_number,grains,removed_grains,wall_seconds\n";
+      md << "| test | peak τ/σn | strain at peak | residual τ/σn | max dilation | peak ψ (°) | α | interface force (N) "
+            "| zone depth (mm) | servo error | τ up/low | σ check |\n"
+            "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      for (const ShearTestResult &r : all)
+      {
+        const ShearTestResult *ref = nullptr;
+        for (const ShearTestResult &u : all)
+          if (u.test.geogrid == "none" && u.test.normal_stress == r.test.normal_stress)
+            ref = &u;
+        const ShearTestComparison c = compare_to_unreinforced(r, ref, prm.shear.box.shear_plane_z());
+        csv << r.test.label() << ',' << r.test.geogrid << ',' << 1e-3 * r.test.normal_stress << ',' << r.peak_ratio << ','
+            << r.strain_at_peak << ',' << r.residual_ratio << ',' << r.max_dilation << ',' << r.peak_dilation_angle << ','
+            << (ref ? c.efficiency : 0.) << ',' << c.interface_force << ',' << 1e3 * c.zone_depth << ',' << r.servo_error
+            << ',' << r.tau_mismatch << ',' << r.stress_check << ',' << r.inertial_number << ',' << r.n_grains << ','
+            << r.n_removed_grains << ',' << r.wall_seconds << '\n';
+        md << "| " << r.test.label() << " | " << fmt(r.peak_ratio, "%.3f") << " | " << fmt(100. * r.strain_at_peak, "%.2f")
+           << " % | " << fmt(r.residual_ratio, "%.3f") << " | " << fmt(100. * r.max_dilation, "%.2f") << " % | "
+           << fmt(r.peak_dilation_angle, "%.1f") << " | " << (ref ? fmt(c.efficiency, "%.3f") : std::string("–")) << " | "
+           << fmt(c.interface_force, "%.2f") << " | " << fmt(1e3 * c.zone_depth, "%.0f") << " | "
+           << fmt(100. * r.servo_error, "%.2f") << " % | " << fmt(100. * r.tau_mismatch, "%.1f") << " % | "
+           << fmt(100. * r.stress_check, "%.1f") << " % |\n";
+      }
+      md << "\nσn is the applied platen stress; α = tan δ / tan φ against the unreinforced test at the same σn; "
+            "interface force: mean normal force of contacts in the slice at the shear plane at the profile strain "
+            "nearest 5 %; zone depth: furthest distance from the plane to which that profile stays 10 % above the "
+            "unreinforced one. Checks: largest servo error after 0.5 % strain, |τ_upper − τ_lower| / τ_upper and "
+            "|σzz(contacts) − σzz(boundary)| / σzz(boundary) around the peak.\n";
+      log << "direct shear: written to " << dir << " (summary.csv, summary.md, one directory per test); plot with "
+          << "/usr/bin/python3 examples/direct_shear/plot_direct_shear.py " << dir << '\n';
+      return all;
+    }
+    catch (const std::exception &e)
+    {
+      mark_run_failed(dir, results, "direct shear scenario", e.what());
+      throw;
+    }
+  }
+} // namespace interlock::dem

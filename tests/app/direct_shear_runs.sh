@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# The direct shear scenario as CI runs it: the quick example (a specimen prepared in the box,
+# then unreinforced and TG1 at 6.7 kPa) runs; tau from the upper and lower halves agree within
+# 5 %; the unreinforced dense specimen shows a peak and dilation; TG1 gives a higher peak
+# tau/sigma_n than unreinforced on the same specimen; outputs and plots exist and parse. Bad
+# input (sigma_n <= 0, a shear speed with I > 0.1, a specimen from another box, a geogrid that
+# does not fit) fails naming the entry and leaves nothing that looks finished.
+#   direct_shear_runs.sh INTERLOCK_EXECUTABLE REPOSITORY_ROOT
+set -u
+exe=$1
+root=$2
+source "$(cd "$(dirname "$0")" && pwd)/../check_helpers.sh"
+make_prm() { # NAME [sed expression] -> prm path: the quick example writing into $work/NAME
+  sed -e "s|output/direct_shear_quick|$work/$1|" -e "s|\.\./\.\./data|$root/data|g" ${2:+-e "$2"} \
+    "$root/examples/direct_shear/quick.prm" > "$work/$1.prm"
+  echo "$work/$1.prm"
+}
+
+prm=$(make_prm quick)
+check "--check accepts the quick example" "$exe" --check "$prm"
+"$exe" "$prm" > "$work/quick.log" 2>&1
+rc=$?
+check "quick example exits 0" test $rc -eq 0
+[[ $rc -eq 0 ]] || tail -20 "$work/quick.log"
+out=$work/quick
+for f in summary.csv summary.md used_parameters.prm specimen/specimen.h5 specimen/summary.txt; do
+  check "quick example wrote $f" test -s "$out/$f"
+done
+for t in unreinforced_6.7kPa TG1_6.7kPa; do
+  for f in series.csv profiles.csv summary.txt particles.pvd walls.pvd contacts.pvd; do
+    check "$t wrote $f" test -s "$out/$t/$f"
+  done
+done
+check "TG1 wrote its bonds" test -s "$out/TG1_6.7kPa/bonds.pvd"
+check "no FAILED.txt after success" test ! -e "$out/FAILED.txt"
+# summary.csv columns: 1 test, 4 peak, 6 residual, 7 max dilation, 13 tau upper/lower mismatch.
+check "tau from the upper and lower halves agree within 5 %" awk -F, \
+  'NR > 1 { if ($13 >= 0.05) bad = 1; n++ } END { exit bad || n != 2 }' "$out/summary.csv"
+check "unreinforced: a peak (10 % above the residual) and dilation" awk -F, \
+  '$1 == "unreinforced_6.7kPa" { ok = ($4 > 1.1 * $6 && $7 > 0.005) } END { exit !ok }' "$out/summary.csv"
+check "TG1 peak tau/sigma_n above the unreinforced one" awk -F, \
+  '$1 == "unreinforced_6.7kPa" { u = $4 } $1 == "TG1_6.7kPa" { t = $4 } END { exit !(u > 0 && t > u) }' "$out/summary.csv"
+# (trace to 1e-6: the file carries 8 significant digits)
+check "series.csv parses: 31 rows, strain 0 to 10 %, fabric trace 1" /usr/bin/python3 -c "
+import csv, sys
+rows = list(csv.DictReader(l for l in open('$out/unreinforced_6.7kPa/series.csv') if not l.startswith('#')))
+f = [float(r['F_xx']) + float(r['F_yy']) + float(r['F_zz']) for r in rows[1:]]
+ok = len(rows) == 31 and float(rows[0]['shear_strain']) == 0 and abs(float(rows[-1]['shear_strain']) - 0.1) < 1e-6
+sys.exit(0 if ok and all(abs(x - 1) < 1e-6 for x in f) else 1)"
+check "VTU and PVD files are well-formed XML" /usr/bin/python3 -c "
+import glob, sys, xml.etree.ElementTree as ET
+files = glob.glob('$out/*/*.vtu') + glob.glob('$out/*/*.pvd')
+[ET.parse(f) for f in files]
+sys.exit(0 if len(files) >= 20 else 1)"
+if /usr/bin/python3 -c "import matplotlib" 2> /dev/null; then
+  /usr/bin/python3 "$root/examples/direct_shear/plot_direct_shear.py" "$out" > /dev/null
+  for f in fig5a_stress_ratio fig5b_normal_strain fig6_force_profile fig7_fabric geogrid_bonds; do
+    check "plot $f.png written" bash -c "head -c 4 '$out/$f.png' | od -c | grep -q 'P   N   G'"
+  done
+fi
+
+specimen="set Specimen file = $out/specimen/specimen.h5"
+bad() { # NAME EXPECTED-TEXT SED-EXPRESSION
+  local p
+  p=$(make_prm "$1" "$3")
+  "$exe" "$p" > "$work/$1.log" 2>&1
+  local rc=$?
+  check "$1: exits non-zero" test $rc -ne 0
+  check "$1: message names '$2'" grep -q "$2" "$work/$1.log"
+  check "$1: no summary written" test ! -e "$work/$1/summary.csv"
+}
+bad sigma "Direct shear/Normal stresses" "s|  set Normal stresses       = 6.7|  set Normal stresses       = 0|"
+bad fast "Maximum inertial number" "s|  set Shear speed           = 50|  set Shear speed           = 5000\n  $specimen|"
+check "fast: FAILED.txt says why" grep -q "inertial number" "$work/fast/FAILED.txt"
+bad otherbox "was prepared in a box" "s|  set Box size              = 150, 150, 100|  set Box size              = 200, 200, 100\n  $specimen|"
+bad biggrid "does not fit the shear box" "s|  set Box size              = 150, 150, 100|  set Box size              = 30, 30, 100\n  $specimen|"
+finish "direct shear runs"
