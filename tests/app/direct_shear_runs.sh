@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# The direct shear scenario as CI runs it: the quick example (a specimen prepared in the box,
-# then unreinforced and TG1 at 6.7 kPa) runs; tau from the upper and lower halves agree within
-# 5 %; the unreinforced dense specimen shows a peak and dilation; TG1 gives a higher peak
-# tau/sigma_n than unreinforced on the same specimen; outputs and plots exist and parse. Bad
-# input (sigma_n <= 0, a shear speed with I > 0.1, a specimen from another box, a geogrid that
-# does not fit) fails naming the entry and leaves nothing that looks finished.
+# The direct shear scenario as CI runs it: the quick example (an unreinforced and a TG1
+# specimen of the same grains, prepared in the box with the grid in place, sheared at 6.7 kPa)
+# runs; tau from the upper and lower halves agree within 5 %; the unreinforced dense specimen
+# shows a peak and dilation; TG1 gives a higher peak tau/sigma_n than unreinforced; outputs and
+# plots exist and parse. Bad input (sigma_n <= 0, a shear speed with I > 0.1, a specimen from
+# another box, a geogrid that does not fit) fails naming the entry and leaves nothing that
+# looks finished.
 #   direct_shear_runs.sh INTERLOCK_EXECUTABLE REPOSITORY_ROOT
 set -u
 exe=$1
@@ -23,7 +24,8 @@ rc=$?
 check "quick example exits 0" test $rc -eq 0
 [[ $rc -eq 0 ]] || tail -20 "$work/quick.log"
 out=$work/quick
-for f in summary.csv summary.md used_parameters.prm specimen/specimen.h5 specimen/summary.txt; do
+for f in summary.csv summary.md used_parameters.prm specimen_unreinforced/specimen.h5 specimen_unreinforced/summary.txt \
+  specimen_TG1/specimen.h5 specimen_TG1/summary.txt; do
   check "quick example wrote $f" test -s "$out/$f"
 done
 for t in unreinforced_6.7kPa TG1_6.7kPa; do
@@ -59,7 +61,7 @@ if /usr/bin/python3 -c "import matplotlib" 2> /dev/null; then
   done
 fi
 
-specimen="set Specimen file = $out/specimen/specimen.h5"
+specimen="set Specimen file = $out/specimen_unreinforced/specimen.h5"
 bad() { # NAME EXPECTED-TEXT SED-EXPRESSION
   local p
   p=$(make_prm "$1" "$3")
