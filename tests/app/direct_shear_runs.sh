@@ -68,7 +68,8 @@ bad() { # NAME EXPECTED-TEXT SED-EXPRESSION
   "$exe" "$p" > "$work/$1.log" 2>&1
   local rc=$?
   check "$1: exits non-zero" test $rc -ne 0
-  check "$1: message names '$2'" grep -q "$2" "$work/$1.log"
+  # (deal.II wraps long messages: compare with the line breaks and indentation folded)
+  check "$1: message names '$2'" bash -c "tr -s ' \n' '  ' < '$work/$1.log' | grep -q '$2'"
   check "$1: no summary written" test ! -e "$work/$1/summary.csv"
 }
 bad sigma "Direct shear/Normal stresses" "s|  set Normal stresses       = 6.7|  set Normal stresses       = 0|"
