@@ -44,7 +44,7 @@ namespace
     interlock::dem::GeogridInputParameters::declare(prm);
     interlock::dem::BondInputParameters::declare(prm);
     interlock::dem::TensileTestParameters::declare(prm);
-    interlock::dem::declare_direct_shear_parameters(prm);
+    interlock::dem::DirectShearParameters::declare(prm);
     interlock::fem::TrackFoundationParameters::declare(prm);
   }
 

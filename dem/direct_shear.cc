@@ -33,10 +33,7 @@ namespace interlock::dem
   {
     std::vector<double> parse_doubles(const std::string &text)
     {
-      std::vector<double> values;
-      for (const std::string &item : dealii::Utilities::split_string_list(text, ','))
-        values.push_back(dealii::Utilities::string_to_double(item));
-      return values;
+      return dealii::Utilities::string_to_double(dealii::Utilities::split_string_list(text, ','));
     }
   } // namespace
 
@@ -66,7 +63,7 @@ namespace interlock::dem
     return {};
   }
 
-  void declare_direct_shear_parameters(ParameterHandler &prm)
+  void DirectShearParameters::declare(ParameterHandler &prm)
   {
     prm.enter_subsection("Direct shear");
     prm.declare_entry("Box size", "300, 300, 200", Patterns::List(Patterns::Double(0.), 3, 3, ","),
@@ -130,7 +127,6 @@ namespace interlock::dem
     prm.leave_subsection();
   }
 
-  void DirectShearParameters::declare(ParameterHandler &prm) { declare_direct_shear_parameters(prm); }
 
   void DirectShearParameters::parse(ParameterHandler &prm)
   {

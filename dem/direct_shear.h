@@ -46,6 +46,7 @@ namespace interlock::dem
     double shear_band_thickness = 0.;  ///< m for the inertial number; 0: 10 D50 of the grains
     double max_inertial_number  = 0.1; ///< refuse faster shearing
 
+    /** Declare the `Direct shear` subsection (the others are shared with other scenarios). */
     static void declare(dealii::ParameterHandler &prm);
     void        parse(dealii::ParameterHandler &prm);
   };
@@ -172,8 +173,6 @@ namespace interlock::dem
   GeogridSheet geogrid_sheet_in_box(const GeogridGeometry &geometry, const DirectShearParameters &parameters,
                                     const std::string &name);
 
-  /** Declare the `Direct shear` subsection (the others are shared with other scenarios). */
-  void declare_direct_shear_parameters(dealii::ParameterHandler &prm);
 } // namespace interlock::dem
 
 #endif

@@ -87,6 +87,39 @@ namespace interlock::dem
       const auto slash = path.find_last_of('/');
       return slash == std::string::npos ? path : path.substr(slash + 1);
     }
+    /**
+     * Open a .vtu of n = points.size() / 2 line cells, cell k from point 2k to 2k + 1: writes the
+     * header, the points and the cells, and opens the CellData block (Scalars: @p scalars).
+     */
+    std::ofstream begin_lines_vtu(const std::string &path, const std::vector<Vec3> &points, const char *scalars)
+    {
+      const std::size_t         n = points.size() / 2;
+      std::vector<std::int64_t> connectivity(2 * n), offsets(n);
+      std::vector<std::uint8_t> types(n, 3); // VTK_LINE
+      for (std::size_t k = 0; k < 2 * n; ++k)
+        connectivity[k] = static_cast<std::int64_t>(k);
+      for (std::size_t k = 0; k < n; ++k)
+        offsets[k] = static_cast<std::int64_t>(2 * k + 2);
+      std::ofstream out = open(path);
+      out << "<?xml version=\"1.0\"?>\n"
+          << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt32\">\n"
+          << "  <UnstructuredGrid>\n"
+          << "    <Piece NumberOfPoints=\"" << 2 * n << "\" NumberOfCells=\"" << n << "\">\n"
+          << "      <Points>\n";
+      data_array(out, "position", flatten(points), 3);
+      out << "      </Points>\n      <Cells>\n";
+      data_array(out, "connectivity", connectivity, 1);
+      data_array(out, "offsets", offsets, 1);
+      data_array(out, "types", types, 1);
+      out << "      </Cells>\n      <CellData Scalars=\"" << scalars << "\">\n";
+      return out;
+    }
+
+    /** Close what begin_lines_vtu() opened. */
+    void end_lines_vtu(std::ostream &out)
+    {
+      out << "      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+    }
   } // namespace
 
   void write_particles_vtu(const std::string &path, const Simulation &simulation)
@@ -176,16 +209,12 @@ namespace interlock::dem
     const std::vector<BondReport> reports = bond_reports(simulation);
     const std::size_t             n       = bonds.size();
     std::vector<Vec3>             points(2 * n);
-    std::vector<std::int64_t>     connectivity(2 * n), offsets(n);
-    std::vector<std::uint8_t>     types(n, 3), broken(n); // VTK_LINE
+    std::vector<std::uint8_t>     broken(n);
     std::vector<double> normal(n), shear(n), twist(n), bend(n), tensile(n), shear_ratio(n), strain(n);
     for (std::size_t k = 0; k < n; ++k)
     {
       points[2 * k]       = x[bonds.a[k]];
       points[2 * k + 1]   = x[bonds.b[k]];
-      connectivity[2 * k] = static_cast<std::int64_t>(2 * k);
-      connectivity[2 * k + 1] = static_cast<std::int64_t>(2 * k + 1);
-      offsets[k]          = static_cast<std::int64_t>(2 * k + 2);
       broken[k]           = bonds.intact[k] == 0;
       normal[k]           = reports[k].normal_force;
       shear[k]            = reports[k].shear_force;
@@ -195,18 +224,7 @@ namespace interlock::dem
       shear_ratio[k]      = reports[k].shear_ratio;
       strain[k]           = reports[k].strain;
     }
-    std::ofstream out = open(path);
-    out << "<?xml version=\"1.0\"?>\n"
-        << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt32\">\n"
-        << "  <UnstructuredGrid>\n"
-        << "    <Piece NumberOfPoints=\"" << 2 * n << "\" NumberOfCells=\"" << n << "\">\n"
-        << "      <Points>\n";
-    data_array(out, "position", flatten(points), 3);
-    out << "      </Points>\n      <Cells>\n";
-    data_array(out, "connectivity", connectivity, 1);
-    data_array(out, "offsets", offsets, 1);
-    data_array(out, "types", types, 1);
-    out << "      </Cells>\n      <CellData Scalars=\"normal_force\">\n";
+    std::ofstream out = begin_lines_vtu(path, points, "normal_force");
     data_array(out, "normal_force", normal, 1);
     data_array(out, "shear_force", shear, 1);
     data_array(out, "twisting_moment", twist, 1);
@@ -217,7 +235,7 @@ namespace interlock::dem
     data_array(out, "broken", broken, 1);
     data_array(out, "group", bonds.group, 1);
     data_array(out, "rib", bonds.rib, 1);
-    out << "      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+    end_lines_vtu(out);
   }
 
   void write_contacts_vtu(const std::string &path, const Simulation &simulation)
@@ -238,30 +256,12 @@ namespace interlock::dem
         geogrid.push_back(s.motion[c.sphere] != SphereSet::Motion::clump_member ||
                           s.motion[c.other] != SphereSet::Motion::clump_member);
       }
-    const std::size_t         n = normal.size();
-    std::vector<std::int64_t> connectivity(2 * n), offsets(n);
-    std::vector<std::uint8_t> types(n, 3); // VTK_LINE
-    for (std::size_t k = 0; k < 2 * n; ++k)
-      connectivity[k] = static_cast<std::int64_t>(k);
-    for (std::size_t k = 0; k < n; ++k)
-      offsets[k] = static_cast<std::int64_t>(2 * k + 2);
-    std::ofstream out = open(path);
-    out << "<?xml version=\"1.0\"?>\n"
-        << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt32\">\n"
-        << "  <UnstructuredGrid>\n"
-        << "    <Piece NumberOfPoints=\"" << 2 * n << "\" NumberOfCells=\"" << n << "\">\n"
-        << "      <Points>\n";
-    data_array(out, "position", flatten(points), 3);
-    out << "      </Points>\n      <Cells>\n";
-    data_array(out, "connectivity", connectivity, 1);
-    data_array(out, "offsets", offsets, 1);
-    data_array(out, "types", types, 1);
-    out << "      </Cells>\n      <CellData Scalars=\"normal_force\">\n";
+    std::ofstream out = begin_lines_vtu(path, points, "normal_force");
     data_array(out, "normal_force", normal, 1);
     data_array(out, "force", flatten(force), 3);
     data_array(out, "overlap", overlap, 1);
     data_array(out, "geogrid", geogrid, 1);
-    out << "      </CellData>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+    end_lines_vtu(out);
   }
 
   void write_pvd(const std::string &path, const std::vector<std::pair<double, std::string>> &files)
