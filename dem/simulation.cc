@@ -909,8 +909,12 @@ namespace interlock::dem
     spheres_.position_at_rebuild = spheres_.position;
     wall_travel_since_rebuild_   = 0.;
     wall_displacement_at_rebuild_.resize(walls_.size());
+    wall_vertex_displacement_at_rebuild_.resize(walls_.size());
     for (std::size_t k = 0; k < walls_.size(); ++k)
-      wall_displacement_at_rebuild_[k] = walls_[k].displacement;
+    {
+      wall_displacement_at_rebuild_[k]        = walls_[k].displacement;
+      wall_vertex_displacement_at_rebuild_[k] = walls_[k].vertex_displacement;
+    }
     bonds_broke_                 = false;
     displacement_bound_          = 0.;
     ++n_rebuilds_;
@@ -1055,7 +1059,7 @@ namespace interlock::dem
           {
             const Vec3 normal = d_sq > 0. ? (1. / std::sqrt(d_sq)) * dx : wall.unit_normal();
             ContactDissipation diss;
-            close_contact(wall_memory_[k], wall.velocity - v[i] - r[i] * cross(omega[i], normal), dt, diss);
+            close_contact(wall_memory_[k], wall.velocity_at(c) - v[i] - r[i] * cross(omega[i], normal), dt, diss);
             viscous += diss.viscous;
           }
           wall_force_[k] = {};
@@ -1064,14 +1068,17 @@ namespace interlock::dem
         }
         const double d      = std::sqrt(d_sq);
         const Vec3   normal = (1. / d) * dx;
-        const Vec3   v_c    = wall.velocity - v[i] - r[i] * cross(omega[i], normal);
+        const Vec3   point  = x[i] + (r[i] - 0.5 * (r[i] - d)) * normal;
+        // A deformable wall moves at the contact point as its vertices say (the same point
+        // splits the force onto them below, so its work is Σ_vertices F_k·v_k exactly).
+        const Vec3   v_c    = wall.velocity_at(point) - v[i] - r[i] * cross(omega[i], normal);
         ContactDissipation diss;
         const Vec3 fc = contact_force(wall_laws[mat[i]], normal, r[i] - d, r[i], inv_m[i], v_c, dt,
                                       wall_xi_[k], wall_memory_[k], diss);
         f += fc;
         t += r[i] * cross(normal, fc);
         wall_force_[k] = -fc;
-        wall_point_[k] = x[i] + (r[i] - 0.5 * (r[i] - d)) * normal;
+        wall_point_[k] = point;
         friction += diss.friction;
         viscous += diss.viscous;
       }
@@ -1137,15 +1144,22 @@ namespace interlock::dem
     centroid.resize(walls_.size());
     for (std::size_t w = 0; w < walls_.size(); ++w)
     {
-      walls_[w].force  = {};
-      walls_[w].moment = {};
-      centroid[w]      = walls_[w].centroid();
+      walls_[w].force        = {};
+      walls_[w].moment       = {};
+      walls_[w].vertex_force = {};
+      centroid[w]            = walls_[w].centroid();
     }
     for (std::size_t k = 0; k < wall_index_.size(); ++k)
     {
       Wall &w = walls_[wall_index_[k]];
       w.force += wall_force_[k];
       w.moment += cross(wall_point_[k] - centroid[wall_index_[k]], wall_force_[k]);
+      if (w.deformable() && norm_square(wall_force_[k]) > 0.)
+      {
+        const std::array<double, 3> weight = w.barycentric_weights(wall_point_[k]);
+        for (unsigned int j = 0; j < 3; ++j)
+          w.vertex_force[j] += weight[j] * wall_force_[k];
+      }
     }
     for (const auto &[i, w] : attached_) // what the clamps hold
     {
@@ -1195,6 +1209,8 @@ namespace interlock::dem
     }
     displacement_bound_ += max_move;
 
+    const bool has_deformable_walls =
+      std::any_of(walls_.begin(), walls_.end(), [](const Wall &w) { return w.deformable(); });
     for (std::uint64_t s = 0; s < n_steps; ++s)
     {
       // Walls: servo velocities from the last forces, the work done on the spheres over this
@@ -1203,10 +1219,28 @@ namespace interlock::dem
       // The walls' travel since the rebuild from their displacements, so that a wall moved by
       // hand between runs (Wall::translate()) is accounted for too.
       wall_displacement_at_rebuild_.resize(walls_.size(), Vec3{});
+      wall_vertex_displacement_at_rebuild_.resize(walls_.size(), std::array<Vec3, 3>{});
       double travel = 0.;
       for (std::size_t k = 0; k < walls_.size(); ++k)
       {
         Wall &w = walls_[k];
+        if (w.deformable())
+        {
+          // Σ_contacts F·v(point) = Σ_vertices F_k·v_k (the velocity is linear over the
+          // triangle). Impulse and work by the trapezoidal rule, as velocity Verlet kicks:
+          // half with the forces at the start of the step here, half with those at its end
+          // after compute_forces().
+          for (unsigned int v = 0; v < 3; ++v)
+          {
+            work_by_walls_ -= 0.5 * dot(w.vertex_force[v], w.vertex_velocity[v]) * dt;
+            w.vertex_impulse[v] += (0.5 * dt) * w.vertex_force[v];
+          }
+          w.move_vertices(dt);
+          // No point of the triangle moves farther than its farthest vertex.
+          for (unsigned int v = 0; v < 3; ++v)
+            travel = std::max(travel, norm(w.vertex_displacement[v] - wall_vertex_displacement_at_rebuild_[k][v]));
+          continue;
+        }
         work_by_walls_ -= dot(w.force, w.velocity) * dt;
         w.translate(dt * w.velocity);
         travel = std::max(travel, norm(w.displacement - wall_displacement_at_rebuild_[k]));
@@ -1233,6 +1267,14 @@ namespace interlock::dem
       }
 
       compute_forces(sphere_laws, wall_laws, s + 1 < n_steps ? Kick::and_next_drift : Kick::second_half);
+      if (has_deformable_walls)
+        for (Wall &w : walls_)
+          if (w.deformable())
+            for (unsigned int v = 0; v < 3; ++v)
+            {
+              work_by_walls_ -= 0.5 * dot(w.vertex_force[v], w.vertex_velocity[v]) * dt;
+              w.vertex_impulse[v] += (0.5 * dt) * w.vertex_force[v];
+            }
       ++step_;
       time_ += dt;
     }

@@ -9,6 +9,7 @@
 #include <dem/sphere_set.h>
 #include <dem/wall.h>
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -348,6 +349,7 @@ namespace interlock::dem
     std::uint64_t n_rebuilds_ = 0;
     double        wall_travel_since_rebuild_ = 0.;
     std::vector<Vec3> wall_displacement_at_rebuild_; ///< per wall (m)
+    std::vector<std::array<Vec3, 3>> wall_vertex_displacement_at_rebuild_; ///< deformable walls (m)
     double        displacement_bound_ = 0.; ///< ≥ largest sphere displacement since the rebuild (m)
     std::vector<Vec3> wall_centroid_;
     double        critical_step_ = 0.;

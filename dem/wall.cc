@@ -59,6 +59,44 @@ namespace interlock::dem
     return w;
   }
 
+  Wall Wall::deformable_triangle(const Vec3 &a, const Vec3 &b, const Vec3 &c, const std::string &name)
+  {
+    Wall w        = triangle(a, b, c, name);
+    w.deformable_ = true;
+    return w;
+  }
+
+  std::array<double, 3> Wall::barycentric_weights(const Vec3 &p) const
+  {
+    // Ericson 2005, §3.4: the weights of the projection of p onto the plane of a, b, c.
+    const Vec3   v0 = vertices_[1] - vertices_[0], v1 = vertices_[2] - vertices_[0], v2 = p - vertices_[0];
+    const double d00 = dot(v0, v0), d01 = dot(v0, v1), d11 = dot(v1, v1);
+    const double d20 = dot(v2, v0), d21 = dot(v2, v1);
+    const double inv = 1. / (d00 * d11 - d01 * d01);
+    std::array<double, 3> w;
+    w[1] = std::max(0., (d11 * d20 - d01 * d21) * inv);
+    w[2] = std::max(0., (d00 * d21 - d01 * d20) * inv);
+    w[0] = std::max(0., 1. - (d11 * d20 - d01 * d21) * inv - (d00 * d21 - d01 * d20) * inv);
+    const double sum = w[0] + w[1] + w[2];
+    return {{w[0] / sum, w[1] / sum, w[2] / sum}};
+  }
+
+  void Wall::move_vertices(const double dt)
+  {
+    set_vertices(vertices_[0] + dt * vertex_velocity[0], vertices_[1] + dt * vertex_velocity[1],
+                 vertices_[2] + dt * vertex_velocity[2]);
+  }
+
+  void Wall::set_vertices(const Vec3 &a, const Vec3 &b, const Vec3 &c)
+  {
+    Assert(deformable_, dealii::ExcMessage("Wall::set_vertices: wall '" + name + "' is not deformable."));
+    const std::array<Vec3, 3> next{{a, b, c}};
+    for (unsigned int k = 0; k < 3; ++k)
+      vertex_displacement[k] += next[k] - vertices_[k];
+    vertices_ = {{a, b, c, a}};
+    normal_   = unit_normal_of(a, b, c, name);
+  }
+
   Wall Wall::parallelogram(const Vec3 &a, const Vec3 &b, const Vec3 &c, const std::string &name)
   {
     Wall w;

@@ -15,10 +15,12 @@ namespace interlock::dem
    * edges b − a and c − a). Spheres touch it only within its extent — the contact point is the
    * closest point of the polygon, so edges and corners act as such. Both faces are active.
    *
-   * The wall moves rigidly with a prescribed velocity (m/s); in coupled mode (a later issue) its
-   * vertices will move with the FE solution. It accumulates the total contact force (N) that
-   * the spheres exert on it and the moment (N·m) about its centroid, and the work done on the
-   * spheres by its motion (J).
+   * The wall moves rigidly with a prescribed velocity (m/s), or — a *deformable triangle*, the
+   * coupled mode's image of an FE boundary face — each vertex with its own velocity: the
+   * wall's velocity at a point is then the barycentric interpolation of the vertex velocities,
+   * and the force of each contact is split onto the vertices by the same weights
+   * (vertex_force). It accumulates the total contact force (N) that the spheres exert on it
+   * and the moment (N·m) about its centroid, and the work done on the spheres by its motion (J).
    */
   class Wall
   {
@@ -34,6 +36,36 @@ namespace interlock::dem
     /** Corner @p a and its two neighbouring corners @p b and @p c; the fourth is b + c − a. */
     static Wall parallelogram(const Vec3 &a, const Vec3 &b, const Vec3 &c,
                               const std::string &name = "");
+
+    /**
+     * A triangle whose vertices move each with its own velocity (vertex_velocity), set by the
+     * coupling from the FE solution. Its rigid-body `velocity` is not used.
+     */
+    static Wall deformable_triangle(const Vec3 &a, const Vec3 &b, const Vec3 &c,
+                                    const std::string &name = "");
+
+    bool deformable() const { return deformable_; }
+
+    /**
+     * Barycentric weights of the vertices for a point near a deformable triangle: those of its
+     * projection onto the plane, negative ones set to 0 and the rest renormalised (a contact
+     * point lies on the triangle up to half the overlap). They sum to 1.
+     */
+    std::array<double, 3> barycentric_weights(const Vec3 &p) const;
+
+    /** The wall's velocity at the point @p p (m/s): uniform, or interpolated on a deformable triangle. */
+    Vec3 velocity_at(const Vec3 &p) const
+    {
+      if (!deformable_)
+        return velocity;
+      const std::array<double, 3> w = barycentric_weights(p);
+      return w[0] * vertex_velocity[0] + w[1] * vertex_velocity[1] + w[2] * vertex_velocity[2];
+    }
+
+    /** Deformable triangle: move each vertex by @p dt × its velocity. */
+    void move_vertices(double dt);
+    /** Deformable triangle: put the vertices at @p a, @p b, @p c (the FE positions, exactly). */
+    void set_vertices(const Vec3 &a, const Vec3 &b, const Vec3 &c);
 
     /** Closest point of the wall to @p p. Inline for the common case, a box face. */
     Vec3 closest_point(const Vec3 &p) const
@@ -63,6 +95,18 @@ namespace interlock::dem
     Vec3        moment;          ///< about the centroid, last step (N·m)
     Vec3        displacement;    ///< accumulated translation since the start (m)
     double      work_on_spheres = 0.; ///< ∫ −F·v dt: work the moving wall did on the spheres (J)
+    /** Deformable triangle: vertex velocities (m/s). */
+    std::array<Vec3, 3> vertex_velocity{};
+    /** Deformable triangle: the contact forces of the last step split onto the vertices (N); Σ = force. */
+    std::array<Vec3, 3> vertex_force{};
+    /**
+     * Deformable triangle: Σ ½(F_k^s + F_k^{s+1}) Δt over the steps since the coupling last
+     * reset it (N·s), the trapezoidal rule of the velocity Verlet kicks; the wall's work over
+     * steps at constant vertex velocities is then Σ_k impulse_k·v_k exactly.
+     */
+    std::array<Vec3, 3> vertex_impulse{};
+    /** Deformable triangle: accumulated displacement of each vertex since the start (m). */
+    std::array<Vec3, 3> vertex_displacement{};
 
     /** Everything that defines the wall's geometry, bit for bit (for saved states). */
     struct Geometry
@@ -91,6 +135,7 @@ namespace interlock::dem
     // and whether they are orthogonal (then the projection is the closest point).
     Vec3                e1_scaled_, e2_scaled_;
     bool                orthogonal_ = false;
+    bool                deformable_ = false;
   };
   /** Closest point to @p p on the triangle a, b, c (Ericson 2005, Real-Time Collision
    * Detection, §5.1.5). */

@@ -1,0 +1,80 @@
+// Deformable triangles, the coupled mode's image of FE faces: a uniformly moving one is a
+// rigid wall; the vertex forces split each contact force by barycentric weights, sum to the
+// wall force, and carry the wall's work exactly (the coupling's energy bookkeeping).
+
+#include "test_helpers.h"
+
+#include <dem/simulation.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace interlock::dem;
+using namespace interlock::dem::testing;
+
+namespace
+{
+  // A sphere pressed onto a horizontal triangle from above, sliding across it.
+  Simulation sphere_on_triangle(const Wall &wall)
+  {
+    Simulation sim(ContactModel::linear(linear_spring(1e5, 5e4, 0.3, 0.5), linear_spring(1e5, 5e4, 0.3, 0.5)),
+                   settings(2e-6, {0., 0., -9.81}));
+    sim.walls().push_back(wall);
+    // At rest on it under its weight (overlap m g / k_n = 1.1e-6 m), sliding.
+    sim.spheres().add(0, {0.3, 0.2, 0.01 - 1.1e-6}, 0.01, 2650., {0.05, 0.02, 0.});
+    sim.setup();
+    return sim;
+  }
+} // namespace
+
+TEST(DeformableWall, UniformVertexVelocitiesActAsARigidWall)
+{
+  const Vec3 a{0., 0., 0.}, b{1., 0., 0.}, c{0., 1., 0.}, v{0.01, -0.02, 0.03};
+  Wall rigid = Wall::triangle(a, b, c, "rigid");
+  rigid.velocity = v;
+  Wall deformable = Wall::deformable_triangle(a, b, c, "deformable");
+  deformable.vertex_velocity = {{v, v, v}};
+  Simulation one = sphere_on_triangle(rigid), two = sphere_on_triangle(deformable);
+  one.run_steps(20000);
+  two.run_steps(20000);
+  // Same arithmetic but Σ w_k v with Σ w_k = 1 to round-off: positions agree to 1e-12 m.
+  const double dx = norm(one.spheres().position[0] - two.spheres().position[0]);
+  const double df = norm(one.walls()[0].force - two.walls()[0].force);
+  std::printf("deformable wall: uniform motion vs rigid wall after 20000 steps: |dx| = %.2e m, |dF| = %.2e N of %.3g N\n",
+              dx, df, norm(one.walls()[0].force));
+  EXPECT_LT(dx, 1e-12);
+  EXPECT_LT(df, 1e-9 * norm(one.walls()[0].force));
+  EXPECT_GT(norm(one.walls()[0].force), 0.); // still in contact
+}
+
+TEST(DeformableWall, VertexForcesSplitTheForceAndCarryTheWallsWork)
+{
+  // The triangle tilts and stretches: every vertex moves at its own velocity.
+  Wall w = Wall::deformable_triangle({0., 0., 0.}, {1., 0., 0.}, {0., 1., 0.}, "deformable");
+  w.vertex_velocity = {{Vec3{0., 0., 0.02}, Vec3{0.01, 0., 0.005}, Vec3{0., -0.01, 0.01}}};
+  Simulation sim   = sphere_on_triangle(w);
+  double     worst = 0., impulse_work = 0.;
+  for (int s = 0; s < 20000; ++s)
+  {
+    sim.run_steps(1);
+    const Wall &t = sim.walls()[0];
+    const Vec3  sum = t.vertex_force[0] + t.vertex_force[1] + t.vertex_force[2];
+    worst = std::max(worst, norm(sum - t.force) / std::max(norm(t.force), 1e-300));
+  }
+  const Wall &t = sim.walls()[0];
+  for (unsigned int k = 0; k < 3; ++k)
+    impulse_work += dot(t.vertex_impulse[k], t.vertex_velocity[k]);
+  const EnergyBalance e = sim.energies();
+  std::printf("deformable wall: max |sum vertex forces - wall force| / |F| = %.2e; spheres' work on the wall "
+              "sum impulse.v = %.6g J, -W_walls = %.6g J; energy balance error %.2e J\n",
+              worst, impulse_work, -e.work_by_walls, sim.energy_balance_error());
+  EXPECT_LT(worst, 1e-14);
+  EXPECT_GT(norm(t.force), 0.);
+  // The wall's work on the spheres is −Σ_k impulse_k·v_k exactly (constant vertex velocities).
+  EXPECT_NEAR(impulse_work, -e.work_by_walls, 1e-12 * std::abs(e.work_by_walls));
+  // The DEM's energy balance closes with it (trapezoidal work, to the time-integration error).
+  const double dissipated = e.dissipated_friction + e.dissipated_viscous + std::abs(e.work_by_walls);
+  EXPECT_LT(std::abs(sim.energy_balance_error()), 1e-3 * dissipated);
+}
