@@ -230,11 +230,12 @@ namespace interlock::fem
                       &previous_load,
                       &current_load,
                       &old_displacement,
-                      &old_velocity})
+                      &old_velocity,
+                      &vertex_force_in_state})
       v->reinit(locally_owned_dofs, mpi_communicator);
     surface_load_vectors.assign(parameters.surface_loads.size(), gravity_load);
     traction_load_vectors.assign(parameters.boundary_tractions.size(), gravity_load);
-    for (Vector *v : {&ghosted_displacement, &ghosted_velocity, &ghosted_geostatic_displacement})
+    for (Vector *v : {&ghosted_displacement, &ghosted_velocity, &ghosted_acceleration, &ghosted_geostatic_displacement})
       v->reinit(locally_owned_dofs, locally_relevant_dofs, mpi_communicator);
 
     // Rigid-body modes for ML (translations and rotations about the domain's centre): the
@@ -595,6 +596,7 @@ namespace interlock::fem
   {
     ghosted_displacement           = displacement;
     ghosted_velocity               = velocity;
+    ghosted_acceleration           = acceleration;
     ghosted_geostatic_displacement = geostatic_displacement;
   }
 
@@ -696,22 +698,22 @@ namespace interlock::fem
                  a3 = 1. / (2. * beta) - 1., a4 = gamma / beta - 1.,
                  a5 = dt * (gamma / (2. * beta) - 1.);
 
+    // The effective matrix depends only on Δt: built, with its AMG, once.
+    if (effective.m() == 0)
+      {
+        auto start = std::chrono::steady_clock::now();
+        effective.copy_from(stiffness);
+        effective.add(a0, mass);
+        if (has_damping)
+          effective.add(a1, damping);
+        info.assembly_seconds = seconds_since(start);
+        start                 = std::chrono::steady_clock::now();
+        build_amg(effective_amg, effective);
+        info.preconditioner_built   = true;
+        info.preconditioner_seconds = seconds_since(start);
+      }
     if (!dynamics_initialized)
       {
-        // The effective matrix depends only on Δt: built, with its AMG, once.
-        if (effective.m() == 0)
-          {
-            auto start = std::chrono::steady_clock::now();
-            effective.copy_from(stiffness);
-            effective.add(a0, mass);
-            if (has_damping)
-              effective.add(a1, damping);
-            info.assembly_seconds = seconds_since(start);
-            start                 = std::chrono::steady_clock::now();
-            build_amg(effective_amg, effective);
-            info.preconditioner_built   = true;
-            info.preconditioner_seconds = seconds_since(start);
-          }
         // Initial acceleration from the equation of motion: M a = F(t) − K u − C v.
         assemble_load(current_time, previous_load);
         dynamic_constraints.set_zero(previous_load);
@@ -732,7 +734,27 @@ namespace interlock::fem
             solve_cg(mass, acceleration, work_rhs, jacobi, "initial acceleration");
             dynamic_constraints.distribute(acceleration);
           }
-        dynamics_initialized = true;
+        dynamics_initialized  = true;
+        vertex_force_in_state = vertex_force;
+      }
+    else if (vertex_forces_step_constant)
+      {
+        // A jump of the vertex forces at t_n: the acceleration just after it, and the load at
+        // t_n as the energy balance sees it.
+        work_rhs = vertex_force;
+        work_rhs -= vertex_force_in_state;
+        dynamic_constraints.set_zero(work_rhs);
+        if (work_rhs.linfty_norm() > 0.)
+          {
+            previous_load += work_rhs;
+            dealii::TrilinosWrappers::PreconditionJacobi jacobi;
+            jacobi.initialize(mass);
+            work_c = 0.;
+            solve_cg(mass, work_c, work_rhs, jacobi, "vertex force jump");
+            dynamic_constraints.distribute(work_c);
+            acceleration += work_c;
+          }
+        vertex_force_in_state = vertex_force;
       }
 
     auto start = std::chrono::steady_clock::now();
@@ -904,11 +926,23 @@ namespace interlock::fem
     return implementation->boundary_vertices(boundary_id);
   }
 
+  std::vector<InterfaceFace>
+  ElasticSolid::boundary_faces(const unsigned int boundary_id) const
+  {
+    return implementation->boundary_faces(boundary_id);
+  }
+
   void
   ElasticSolid::set_vertex_forces(const std::vector<std::uint64_t> &ids,
                                   const std::vector<Point3>        &forces)
   {
     implementation->set_vertex_forces(ids, forces);
+  }
+
+  void
+  ElasticSolid::set_vertex_forces_step_constant(const bool step_constant)
+  {
+    implementation->vertex_forces_step_constant = step_constant;
   }
 
   void

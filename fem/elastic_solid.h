@@ -68,6 +68,17 @@ namespace interlock::fem
     Point3 displacement = {{0., 0., 0.}};
     /** Velocity in m/s. */
     Point3 velocity = {{0., 0., 0.}};
+    /** Acceleration in m/s² (of the last Newmark step; zero before the first). */
+    Point3 acceleration = {{0., 0., 0.}};
+  };
+
+  /**
+   * A quadrilateral boundary face as the coupling sees it: its four vertex ids (as in
+   * InterfaceVertex) in cyclic order around the face.
+   */
+  struct InterfaceFace
+  {
+    std::array<std::uint64_t, 4> vertex_ids = {{0, 0, 0, 0}};
   };
 
   /**
@@ -158,6 +169,14 @@ namespace interlock::fem
     boundary_vertices(const unsigned int boundary_id) const;
 
     /**
+     * Every active face with boundary id @p boundary_id: on rank 0 the whole list, sorted by
+     * the face centre (z, then y, then x) so that the order does not depend on the number of
+     * ranks; empty on other ranks.
+     */
+    std::vector<InterfaceFace>
+    boundary_faces(const unsigned int boundary_id) const;
+
+    /**
      * Replace the vertex forces (N) by @p forces at the vertices @p ids (ids from
      * boundary_vertices()). Any rank may pass entries (typically rank 0 all of them, the
      * others none; two forces for one id add up); all are gathered, and each force is added
@@ -168,6 +187,17 @@ namespace interlock::fem
      */
     void
     set_vertex_forces(const std::vector<std::uint64_t> &ids, const std::vector<Point3> &forces);
+
+    /**
+     * With @p step_constant true, vertex forces act as constant over each Newmark step: a
+     * change made by set_vertex_forces() between steps is a jump at the start of the next
+     * step, not a ramp across it (the acceleration at the step's start is corrected by
+     * M⁻¹ ΔF, one mass-matrix solve). The coupling sets its time-averaged DEM forces this
+     * way, so that the impulse the FE receives over a step is exactly the DEM's, and
+     * external_work() counts them as F·Δu. Default false: forces at t^{n+1} as the loads.
+     */
+    void
+    set_vertex_forces_step_constant(const bool step_constant);
 
     /** Remove all vertex forces. */
     void

@@ -64,6 +64,8 @@ namespace interlock::fem
     // --- elastic_solid_io.cc ----------------------------------------------------------
     std::vector<InterfaceVertex>
     boundary_vertices(const unsigned int boundary_id) const;
+    std::vector<InterfaceFace>
+    boundary_faces(const unsigned int boundary_id) const;
     void
     set_vertex_forces(const std::vector<std::uint64_t> &ids, const std::vector<Point3> &forces);
     Point3
@@ -121,6 +123,10 @@ namespace interlock::fem
     Matrix mass;             // dynamic constraints
     Matrix damping;          // Rayleigh + dashpots, dynamic constraints; if has_damping
     Matrix effective;        // Newmark effective matrix, built at the first advance()
+    // set_vertex_forces_step_constant(): the vertex forces the acceleration and previous_load
+    // hold; a difference to vertex_force is applied as a jump at the next step's start.
+    bool   vertex_forces_step_constant = false;
+    Vector vertex_force_in_state;
 
     const Matrix &
     static_matrix() const
@@ -163,7 +169,7 @@ namespace interlock::fem
 
     // State from the loads, owned entries; ghosted copies for evaluation and output.
     Vector displacement, velocity, acceleration, geostatic_displacement;
-    Vector ghosted_displacement, ghosted_velocity, ghosted_geostatic_displacement;
+    Vector ghosted_displacement, ghosted_velocity, ghosted_acceleration, ghosted_geostatic_displacement;
     void
     update_ghosts();
 

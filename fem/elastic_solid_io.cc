@@ -101,7 +101,7 @@ namespace interlock::fem
     // Every rank lists the vertices of the boundary faces of its own cells (values from the
     // ghosted vectors, which hold every dof of those cells); rank 0 merges them by id, so a
     // vertex shared by cells or ranks appears once.
-    constexpr unsigned int per_vertex = 10;
+    constexpr unsigned int per_vertex = 13;
     std::vector<double>    local;
     std::map<dealii::types::global_dof_index, bool> listed;
     for (const auto &cell : dof_handler.active_cell_iterators())
@@ -121,6 +121,8 @@ namespace interlock::fem
                   local.push_back(ghosted_displacement[face->vertex_dof_index(v, d)]);
                 for (unsigned int d = 0; d < dim; ++d)
                   local.push_back(ghosted_velocity[face->vertex_dof_index(v, d)]);
+                for (unsigned int d = 0; d < dim; ++d)
+                  local.push_back(ghosted_acceleration[face->vertex_dof_index(v, d)]);
               }
 
     const std::vector<std::vector<double>> all =
@@ -136,6 +138,7 @@ namespace interlock::fem
               vertex.position[d]     = from_rank[i + 1 + d];
               vertex.displacement[d] = from_rank[i + 4 + d];
               vertex.velocity[d]     = from_rank[i + 7 + d];
+              vertex.acceleration[d] = from_rank[i + 10 + d];
             }
           merged.emplace(vertex.id, vertex);
         }
@@ -143,6 +146,45 @@ namespace interlock::fem
     result.reserve(merged.size());
     for (const auto &entry : merged)
       result.push_back(entry.second);
+    return result;
+  }
+
+
+
+  std::vector<InterfaceFace>
+  ElasticSolid::Implementation::boundary_faces(const unsigned int boundary_id) const
+  {
+    // Each active boundary face belongs to exactly one (locally owned) cell. Per face: the
+    // centre and the four vertex ids in cyclic order (deal.II numbers a face's vertices
+    // lexicographically: 0, 1, 3, 2 go around it).
+    constexpr unsigned int per_face = 7;
+    std::vector<double>    local;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const auto &face : cell->face_iterators())
+          if (face->at_boundary() && face->boundary_id() == boundary_id)
+            {
+              const dealii::Point<dim> c = face->center();
+              local.insert(local.end(), {c[0], c[1], c[2]});
+              for (const unsigned int v : {0u, 1u, 3u, 2u})
+                local.push_back(static_cast<double>(face->vertex_dof_index(v, 0)));
+            }
+    const std::vector<std::vector<double>> all =
+      dealii::Utilities::MPI::gather(mpi_communicator, local, 0);
+    std::vector<std::pair<std::array<double, 3>, InterfaceFace>> faces;
+    for (const std::vector<double> &from_rank : all)
+      for (std::size_t i = 0; i + per_face <= from_rank.size(); i += per_face)
+        {
+          InterfaceFace face;
+          for (unsigned int k = 0; k < 4; ++k)
+            face.vertex_ids[k] = static_cast<std::uint64_t>(from_rank[i + 3 + k]);
+          faces.push_back({{{from_rank[i + 2], from_rank[i + 1], from_rank[i]}}, face});
+        }
+    std::sort(faces.begin(), faces.end(), [](const auto &a, const auto &b) { return a.first < b.first; });
+    std::vector<InterfaceFace> result;
+    result.reserve(faces.size());
+    for (const auto &f : faces)
+      result.push_back(f.second);
     return result;
   }
 

@@ -147,12 +147,14 @@ namespace interlock::fem
       /** f = sin(2π f_L t). */
       sine,
       /** f = sin(π t / T) for 0 <= t <= T, 0 afterwards (one smooth pulse of duration T). */
-      half_sine_pulse
+      half_sine_pulse,
+      /** f = sin²(π t / (2T)) for 0 <= t <= T, 1 afterwards (a smooth ramp to a constant load). */
+      ramp
     };
     Kind kind = Kind::constant;
     /** f_L in Hz for haversine and sine; > 0 there. */
     double frequency = 0.;
-    /** Pulse duration T in s for half_sine_pulse; > 0 there. */
+    /** Duration T in s for half_sine_pulse and ramp; > 0 there. */
     double duration = 0.;
 
     /** f(t). */
