@@ -1,6 +1,7 @@
 // The `interlock` executable: parse the command line and the .prm file, dispatch to a scenario
 // (a library function), report. No scenario logic lives here.
 
+#include <coupling/coupled_scenario.h>
 #include <coupling/coupling_info.h>
 #include <dem/direct_shear.h>
 #include <dem/geogrid_tensile.h>
@@ -27,7 +28,7 @@ namespace
   void declare_all(dealii::ParameterHandler &prm)
   {
     prm.declare_entry("Scenario", "granular box",
-                      dealii::Patterns::Selection("granular box|specimen|geogrid tensile|direct shear|track foundation"),
+                      dealii::Patterns::Selection("granular box|specimen|geogrid tensile|direct shear|track foundation|coupled"),
                       "What to run. 'granular box': spheres in a box of walls (pour, settle, "
                       "compress), the DEM example. 'specimen': capping grains as clumps from a "
                       "grading, deposited and compacted to a target porosity, saved for later "
@@ -38,7 +39,9 @@ namespace
                       "geogrids, on one specimen (subsections Direct shear, Specimen, Geogrid, Bond). "
                       "'track foundation': the FE-only layered "
                       "track foundation under a sleeper load (subsection Track foundation; runs "
-                      "on any number of MPI ranks). The coupled scenario comes with its issue.");
+                      "on any number of MPI ranks). 'coupled': a DEM zone inside a layered FE "
+                      "continuum, exchanging boundary forces and displacements every FE step "
+                      "(subsection Coupled; the FE runs on any number of MPI ranks, the DEM on rank 0).");
     interlock::dem::GranularBoxParameters::declare(prm);
     interlock::dem::SpecimenInputParameters::declare(prm); // shares Simulation and Contact
     interlock::dem::GeogridInputParameters::declare(prm);
@@ -46,6 +49,7 @@ namespace
     interlock::dem::TensileTestParameters::declare(prm);
     interlock::dem::DirectShearParameters::declare(prm);
     interlock::fem::TrackFoundationParameters::declare(prm);
+    interlock::coupling::CoupledParameters::declare(prm);
   }
 
   /** The part of a deal.II exception a user needs: the "Additional information" text. */
@@ -128,6 +132,22 @@ int main(int argc, char **argv)
       std::ostringstream used;
       prm.print_parameters(used, dealii::ParameterHandler::PRM);
       interlock::fem::run_track_foundation(parameters, MPI_COMM_WORLD, used.str(), std::cout);
+      return 0;
+    }
+
+    if (prm.get("Scenario") == "coupled")
+    {
+      interlock::coupling::CoupledParameters parameters;
+      parameters.parse(prm);
+      if (check_only)
+      {
+        if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+          std::cout << "interlock: " << file << " is valid (coupled).\n";
+        return 0;
+      }
+      std::ostringstream used;
+      prm.print_parameters(used, dealii::ParameterHandler::PRM);
+      interlock::coupling::run_coupled_scenario(parameters, MPI_COMM_WORLD, used.str(), std::cout);
       return 0;
     }
 

@@ -1,8 +1,10 @@
-# interlock_coupling: the DEM-zone/FE-domain interface and the coupled time loop — the only
-# library that sees both dem/ and fem/. For now it holds only the build description; the
-# links to both libraries are in place so the dependency direction is fixed from the start.
+# interlock_coupling: the DEM-zone/FE-domain interface (interface.h) and the coupled scenario
+# (coupled_scenario.h) — the only library that sees both dem/ and fem/. It includes fem/'s
+# public headers only (deal.II FE stays behind ElasticSolid's pimpl), so it compiles fast.
 add_library(interlock_coupling STATIC
   coupling_info.cc
+  interface.cc
+  coupled_scenario.cc
   )
 target_include_directories(interlock_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 interlock_setup_target(interlock_coupling)

@@ -1,4 +1,5 @@
 add_subdirectory(smoke)
 add_subdirectory(dem)
 add_subdirectory(fem)
+add_subdirectory(coupling)
 add_subdirectory(app)

@@ -1,0 +1,533 @@
+#include <coupling/coupled_scenario.h>
+#include <coupling/interface.h>
+
+#include <dem/contact_model.h>
+#include <dem/format.h>
+#include <dem/output.h>
+#include <dem/progress.h>
+#include <dem/run_directory.h>
+#include <dem/simulation.h>
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+namespace interlock::coupling
+{
+  namespace
+  {
+    const std::string subsection = "Coupled";
+    const std::string path       = subsection + "/";
+
+    using Clock = std::chrono::steady_clock;
+    double seconds_since(const Clock::time_point start)
+    {
+      return std::chrono::duration<double>(Clock::now() - start).count();
+    }
+
+    std::string box_text(const fem::Box3 &b)
+    {
+      std::ostringstream s;
+      s << "[" << b.lower[0] << ", " << b.upper[0] << "] x [" << b.lower[1] << ", " << b.upper[1] << "] x ["
+        << b.lower[2] << ", " << b.upper[2] << "] m";
+      return s.str();
+    }
+
+    // The "Additional information" of a deal.II exception (what a user needs), else what().
+    std::string user_message(const std::exception &e)
+    {
+      std::string       text   = e.what();
+      const std::string marker = "Additional information:";
+      if (const auto pos = text.find(marker); pos != std::string::npos)
+      {
+        text = text.substr(pos + marker.size());
+        if (const auto stack = text.find("Stacktrace:"); stack != std::string::npos)
+          text = text.substr(0, stack);
+      }
+      const auto first = text.find_first_not_of(" \n\t");
+      const auto last  = text.find_last_not_of(" \n\t-");
+      return first == std::string::npos ? text : text.substr(first, last - first + 1);
+    }
+
+    // Spheres per side of the lattice: the side must be a whole number of diameters.
+    unsigned int lattice_count(const double side, const double diameter, const char axis)
+    {
+      const double n = side / diameter;
+      AssertThrow(std::abs(n - std::round(n)) < 1e-6 * std::max(1., n) && std::round(n) >= 1.,
+                  dealii::ExcMessage(path + "DEM zone/Sphere radius = " + dem::fmt(0.5 * diameter) +
+                                     " m: the zone's " + axis + " side of " + dem::fmt(side) +
+                                     " m is " + dem::fmt(n) +
+                                     " diameters; the simple cubic lattice needs a whole number. Choose a "
+                                     "radius that divides every side of Mesh/DEM zone into whole diameters."));
+      return static_cast<unsigned int>(std::round(n));
+    }
+
+    // A ParaView collection that shows the FE and the DEM on one time axis (parts of one block).
+    void write_coupled_pvd(const std::string &file, const std::vector<double> &times,
+                           const std::vector<std::string> &fe, const std::vector<std::string> &particles,
+                           const std::vector<std::string> &walls)
+    {
+      std::ofstream out(file);
+      out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+      for (std::size_t i = 0; i < times.size(); ++i)
+      {
+        out << "  <DataSet timestep=\"" << std::setprecision(12) << times[i] << "\" part=\"0\" name=\"FE\" file=\"" << fe[i] << "\"/>\n";
+        out << "  <DataSet timestep=\"" << times[i] << "\" part=\"1\" name=\"particles\" file=\"" << particles[i] << "\"/>\n";
+        out << "  <DataSet timestep=\"" << times[i] << "\" part=\"2\" name=\"walls\" file=\"" << walls[i] << "\"/>\n";
+      }
+      out << "</Collection>\n</VTKFile>\n";
+      AssertThrow(out, dealii::ExcMessage("Cannot write " + file + "."));
+    }
+  } // namespace
+
+  void CoupledParameters::declare(dealii::ParameterHandler &prm)
+  {
+    using dealii::Patterns::Double;
+    using dealii::Patterns::Integer;
+    prm.enter_subsection(subsection);
+    {
+      prm.enter_subsection("FE domain");
+      fem::ElasticSolidParameters::declare(prm);
+      prm.leave_subsection();
+
+      prm.enter_subsection("DEM zone");
+      prm.declare_entry("Packing", "simple cubic", dealii::Patterns::Selection("simple cubic"),
+                        "How the zone (FE domain/Mesh/DEM zone) is filled: a simple cubic lattice of "
+                        "equal spheres touching each other and the zone's faces (each side a whole "
+                        "number of diameters). Under load along an axis its constrained modulus is "
+                        "k_n / (2 r).");
+      prm.declare_entry("Sphere radius", "0.01", Double(), "Radius of the spheres (m).");
+      prm.declare_entry("Density", "2650", Double(), "Density of the spheres (kg/m^3).");
+      prm.declare_entry("Normal stiffness", "1e6", Double(), "Linear contact k_n (N/m), spheres and walls.");
+      prm.declare_entry("Tangential stiffness", "5e5", Double(), "Linear contact k_t (N/m).");
+      prm.declare_entry("Friction", "0.5", Double(), "Sphere-sphere friction coefficient.");
+      prm.declare_entry("Wall friction", "0", Double(),
+                        "Sphere-wall friction coefficient (FE faces and the rigid walls on faces of the "
+                        "zone the FE does not cover).");
+      prm.declare_entry("Restitution", "0.5", Double(), "Restitution coefficient of the contact dashpots (0, 1].");
+      prm.declare_entry("Local damping", "0", Double(), "PFC local damping alpha in [0, 1).");
+      prm.declare_entry("Time step safety", "0.2", Double(),
+                        "The DEM step Delta t_F / Sub-steps must not exceed this times the critical step.");
+      prm.leave_subsection();
+
+      prm.enter_subsection("Coupling");
+      prm.declare_entry("Boundary id", "6", Integer(0),
+                        "FE faces that become DEM walls (6: the faces of Mesh/DEM zone).");
+      prm.declare_entry("Sub-steps", "0", Integer(0),
+                        "DEM steps per FE step, N = Delta t_F / Delta t_D; 0 chooses the smallest N "
+                        "that keeps Delta t_D within DEM zone/Time step safety x the critical step.");
+      prm.declare_entry("End time", "0.1", Double(), "Simulated time (s).");
+      prm.leave_subsection();
+
+      prm.enter_subsection("Output");
+      prm.declare_entry("Directory", "output/coupled", dealii::Patterns::Anything(),
+                        "Directory for all output (created if missing).");
+      prm.declare_entry("VTU interval", "0", Double(0.),
+                        "Simulated time between snapshots of both sides (s); 0: first and last only.");
+      prm.declare_entry("Monitor interval", "1", Integer(1), "FE steps between rows of monitors.csv.");
+      prm.leave_subsection();
+    }
+    prm.leave_subsection();
+  }
+
+  void CoupledParameters::parse(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection(subsection);
+    {
+      prm.enter_subsection("FE domain");
+      solid.parse(prm, path + "FE domain/");
+      prm.leave_subsection();
+
+      prm.enter_subsection("DEM zone");
+      sphere_radius        = prm.get_double("Sphere radius");
+      density              = prm.get_double("Density");
+      normal_stiffness     = prm.get_double("Normal stiffness");
+      tangential_stiffness = prm.get_double("Tangential stiffness");
+      friction             = prm.get_double("Friction");
+      wall_friction        = prm.get_double("Wall friction");
+      restitution          = prm.get_double("Restitution");
+      local_damping        = prm.get_double("Local damping");
+      time_step_safety     = prm.get_double("Time step safety");
+      prm.leave_subsection();
+
+      prm.enter_subsection("Coupling");
+      boundary_id = prm.get_integer("Boundary id");
+      sub_steps   = prm.get_integer("Sub-steps");
+      end_time    = prm.get_double("End time");
+      prm.leave_subsection();
+
+      prm.enter_subsection("Output");
+      output_directory = prm.get("Directory");
+      vtu_interval     = prm.get_double("VTU interval");
+      monitor_interval = prm.get_integer("Monitor interval");
+      prm.leave_subsection();
+    }
+    prm.leave_subsection();
+    check();
+  }
+
+  void CoupledParameters::check() const
+  {
+    solid.check();
+    const std::string dz = path + "DEM zone/";
+    auto positive = [](const double x) { return std::isfinite(x) && x > 0.; };
+    AssertThrow(solid.domain.dem_zone.has_value(),
+                dealii::ExcMessage(path + "FE domain/Mesh/DEM zone is empty: the coupled scenario needs "
+                                          "a box for the DEM zone (x0, y0, z0, x1, y1, z1 in m)."));
+    AssertThrow(positive(sphere_radius), dealii::ExcMessage(dz + "Sphere radius must be > 0 m."));
+    AssertThrow(positive(density), dealii::ExcMessage(dz + "Density must be > 0 kg/m^3."));
+    AssertThrow(positive(normal_stiffness), dealii::ExcMessage(dz + "Normal stiffness must be > 0 N/m."));
+    AssertThrow(std::isfinite(tangential_stiffness) && tangential_stiffness >= 0.,
+                dealii::ExcMessage(dz + "Tangential stiffness must be >= 0 N/m."));
+    AssertThrow(std::isfinite(friction) && friction >= 0., dealii::ExcMessage(dz + "Friction must be >= 0."));
+    AssertThrow(std::isfinite(wall_friction) && wall_friction >= 0.,
+                dealii::ExcMessage(dz + "Wall friction must be >= 0."));
+    AssertThrow(restitution > 0. && restitution <= 1.,
+                dealii::ExcMessage(dz + "Restitution = " + dem::fmt(restitution) + ": must lie in (0, 1]."));
+    AssertThrow(local_damping >= 0. && local_damping < 1.,
+                dealii::ExcMessage(dz + "Local damping = " + dem::fmt(local_damping) + ": must lie in [0, 1)."));
+    AssertThrow(time_step_safety > 0. && time_step_safety <= 1.,
+                dealii::ExcMessage(dz + "Time step safety = " + dem::fmt(time_step_safety) + ": must lie in (0, 1]."));
+    AssertThrow(solid.gravity == 0.,
+                dealii::ExcMessage(path + "FE domain/Load/Gravity = " + dem::fmt(solid.gravity) +
+                                   " m/s^2: the coupled scenario runs without gravity for now (the geostatic "
+                                   "state of FE parts that rest on the DEM zone is not built yet). Set it to 0."));
+    AssertThrow(positive(end_time), dealii::ExcMessage(path + "Coupling/End time must be > 0 s."));
+    AssertThrow(end_time / solid.time_step <= 1e7,
+                dealii::ExcMessage(path + "Coupling/End time / FE domain/Time/Time step exceeds 1e7 FE steps."));
+    AssertThrow(!output_directory.empty(), dealii::ExcMessage(path + "Output/Directory must not be empty."));
+    const fem::Box3 &z = *solid.domain.dem_zone;
+    const double     d = 2. * sphere_radius;
+    lattice_count(z.upper[0] - z.lower[0], d, 'x');
+    lattice_count(z.upper[1] - z.lower[1], d, 'y');
+    lattice_count(z.upper[2] - z.lower[2], d, 'z');
+  }
+
+  CoupledResult run_coupled_scenario(const CoupledParameters &p, const MPI_Comm comm,
+                                     const std::string &used_parameters, std::ostream &out)
+  {
+    p.check();
+    const Clock::time_point start = Clock::now();
+    const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+    const std::filesystem::path dir(p.output_directory);
+    const std::vector<std::string> results = {"monitors.csv", "coupled.pvd"};
+    if (root)
+      dem::start_run_directory(dir.string(), results, used_parameters);
+    MPI_Barrier(comm);
+    try
+    {
+      CoupledResult result;
+
+      // --- FE ---------------------------------------------------------------------------
+      fem::ElasticSolid solid(p.solid, comm);
+      solid.setup();
+      result.n_fe_dofs = solid.n_dofs();
+      const double dt_fe = p.solid.time_step;
+
+      std::unique_ptr<Interface> interface_owner;
+      try
+      {
+        interface_owner = std::make_unique<Interface>(solid, p.boundary_id, comm);
+      }
+      catch (const std::exception &e)
+      {
+        AssertThrow(false, dealii::ExcMessage(path + "Coupling/Boundary id = " + std::to_string(p.boundary_id) +
+                                              ": " + user_message(e)));
+      }
+      Interface &interface = *interface_owner;
+      const fem::Box3 &zone = *p.solid.domain.dem_zone;
+      const fem::Box3 &box  = interface.bounding_box();
+      const double     tol  = 1e-9 * (p.solid.domain.total_thickness() + 1.);
+      bool             matches = true;
+      for (unsigned int k = 0; k < 3; ++k)
+        matches = matches && std::abs(box.lower[k] - zone.lower[k]) < tol && std::abs(box.upper[k] - zone.upper[k]) < tol;
+      AssertThrow(matches, dealii::ExcMessage(path + "Coupling/Boundary id = " + std::to_string(p.boundary_id) +
+                                              ": its FE faces span " + box_text(box) +
+                                              ", which is not the DEM zone " + box_text(zone) +
+                                              " (FE domain/Mesh/DEM zone). Give the id of the zone's faces (6)."));
+      result.n_interface_faces = interface.n_faces();
+
+      // Zone faces the FE covers become deformable walls; the others rigid walls. A face
+      // partly covered is an error.
+      std::vector<std::pair<unsigned int, bool>> rigid_faces; // (axis, upper side)
+      for (unsigned int axis = 0; axis < 3; ++axis)
+        for (const bool upper : {false, true})
+        {
+          const double value = upper ? zone.upper[axis] : zone.lower[axis];
+          const double full  = (zone.upper[(axis + 1) % 3] - zone.lower[(axis + 1) % 3]) *
+                              (zone.upper[(axis + 2) % 3] - zone.lower[(axis + 2) % 3]);
+          const double area  = interface.area_on_plane(axis, value);
+          AssertThrow(area < 1e-9 * full || std::abs(area - full) < 1e-9 * full,
+                      dealii::ExcMessage(path + "FE domain/Mesh/DEM zone: its face " + std::string(upper ? "+" : "-") +
+                                         "xyz"[axis] + " is only partly covered by FE faces (" + dem::fmt(area) +
+                                         " of " + dem::fmt(full) + " m^2). A zone face must be all FE or all outside the mesh."));
+          if (area < 1e-9 * full)
+            rigid_faces.push_back({axis, upper});
+        }
+      result.has_roof = interface.area_on_plane(2, zone.upper[2]) > 0.;
+
+      // --- DEM (rank 0) -------------------------------------------------------------------
+      std::unique_ptr<dem::Simulation> sim;
+      std::array<double, 3>            steps{}; // N, Δt_D, critical
+      std::uint64_t                    n_spheres = 0;
+      std::string                      dem_error;
+      if (root)
+        try
+      {
+        dem::LinearSpring sphere_law, wall_law;
+        sphere_law.normal_stiffness     = p.normal_stiffness;
+        sphere_law.tangential_stiffness = p.tangential_stiffness;
+        sphere_law.friction             = p.friction;
+        sphere_law.damping              = 2. * dem::linear_damping_ratio(p.restitution);
+        wall_law                        = sphere_law;
+        wall_law.friction               = p.wall_friction;
+        dem::SimulationSettings settings;
+        settings.gravity          = {0., 0., -p.solid.gravity};
+        settings.local_damping    = p.local_damping;
+        settings.time_step_safety = p.time_step_safety;
+        settings.time_step        = 1e-300; // replaced below, once the critical step is known
+        sim = std::make_unique<dem::Simulation>(dem::ContactModel::linear(sphere_law, wall_law), settings);
+
+        const double       r = p.sphere_radius, d = 2. * r;
+        const unsigned int nx = lattice_count(zone.upper[0] - zone.lower[0], d, 'x');
+        const unsigned int ny = lattice_count(zone.upper[1] - zone.lower[1], d, 'y');
+        const unsigned int nz = lattice_count(zone.upper[2] - zone.lower[2], d, 'z');
+        for (unsigned int k = 0; k < nz; ++k)
+          for (unsigned int j = 0; j < ny; ++j)
+            for (unsigned int i = 0; i < nx; ++i)
+              sim->spheres().add(sim->spheres().size(),
+                                 {zone.lower[0] + (i + 0.5) * d, zone.lower[1] + (j + 0.5) * d, zone.lower[2] + (k + 0.5) * d},
+                                 r, p.density);
+        n_spheres = sim->spheres().size();
+
+        const dem::Vec3         lo{zone.lower[0], zone.lower[1], zone.lower[2]}, hi{zone.upper[0], zone.upper[1], zone.upper[2]};
+        const std::vector<dem::Wall> box_walls = dem::box_walls(lo, hi); // -x, +x, -y, +y, -z, +z
+        for (const auto &[axis, upper] : rigid_faces)
+          sim->walls().push_back(box_walls[2 * axis + (upper ? 1 : 0)]);
+        interface.add_walls(sim.get());
+        sim->setup();
+
+        const double critical = sim->critical_time_step();
+        double       n        = p.sub_steps;
+        if (n == 0)
+          n = std::max(1., std::ceil(dt_fe / (p.time_step_safety * critical) - 1e-9));
+        const double dt_dem = dt_fe / n;
+        AssertThrow(dt_dem <= p.time_step_safety * critical,
+                    dealii::ExcMessage(path + "Coupling/Sub-steps = " + std::to_string(p.sub_steps) +
+                                       " gives a DEM step Delta t_F / N = " + dem::fmt(dt_dem) +
+                                       " s, above DEM zone/Time step safety (" + dem::fmt(p.time_step_safety) +
+                                       ") x the critical step " + dem::fmt(critical) + " s (" +
+                                       sim->critical_time_step_origin() + "). Use Sub-steps >= " +
+                                       dem::fmt(std::ceil(dt_fe / (p.time_step_safety * critical)), "%.0f") +
+                                       " or 0 to choose it."));
+        sim->set_time_step(dt_dem);
+        steps = {{n, dt_dem, critical}};
+      }
+      catch (const std::exception &e)
+      {
+        dem_error = user_message(e);
+      }
+      // Rank 0's checks above may have thrown; every rank throws with it.
+      dem_error = dealii::Utilities::MPI::broadcast(comm, dem_error, 0);
+      AssertThrow(dem_error.empty(), dealii::ExcMessage(dem_error));
+      {
+        std::array<double, 4> shared{{steps[0], steps[1], steps[2], static_cast<double>(n_spheres)}};
+        MPI_Bcast(shared.data(), 4, MPI_DOUBLE, 0, comm);
+        steps     = {{shared[0], shared[1], shared[2]}};
+        n_spheres = static_cast<std::uint64_t>(shared[3]);
+      }
+      result.sub_steps              = static_cast<unsigned int>(steps[0]);
+      result.dem_time_step          = steps[1];
+      result.dem_critical_time_step = steps[2];
+      result.fe_time_step           = dt_fe;
+      result.n_spheres              = n_spheres;
+      result.fe_steps               = static_cast<unsigned int>(std::ceil(p.end_time / dt_fe - 1e-9));
+
+      interface.initialise(sim.get());
+
+      // --- Output ---------------------------------------------------------------------------
+      std::filesystem::create_directories(dir / "fe");
+      std::filesystem::create_directories(dir / "dem");
+      MPI_Barrier(comm);
+      std::unique_ptr<dem::VtuSeriesWriter> dem_writer;
+      if (root)
+        dem_writer = std::make_unique<dem::VtuSeriesWriter>((dir / "dem").string());
+      std::vector<double>      snapshot_times;
+      std::vector<std::string> fe_files, particle_files, wall_files;
+      auto snapshot = [&](const double time) {
+        const unsigned int index = static_cast<unsigned int>(snapshot_times.size());
+        solid.write_output((dir / "fe").string(), index);
+        if (root)
+        {
+          dem_writer->write(*sim);
+          char name[64];
+          std::snprintf(name, sizeof name, "fe/solution_%04u.pvtu", index);
+          fe_files.push_back(name);
+          std::snprintf(name, sizeof name, "dem/particles_%05u.vtu", index);
+          particle_files.push_back(name);
+          std::snprintf(name, sizeof name, "dem/walls_%05u.vtu", index);
+          wall_files.push_back(name);
+          snapshot_times.push_back(time);
+          write_coupled_pvd((dir / "coupled.pvd.incomplete").string(), snapshot_times, fe_files, particle_files, wall_files);
+        }
+        else
+          snapshot_times.push_back(time);
+      };
+
+      std::ofstream csv;
+      if (root)
+      {
+        csv.open(dir / "monitors.csv.incomplete");
+        csv << "# Coupled DEM-FE run. Forces: z-sums over the interface (N, + up on the FE). Work (J) since the "
+               "start. E_int = fe_interface_work - dem_interface_work. Settlement -u_z (mm), area means over the "
+               "zone's floor and roof.\n";
+        csv << "time_s,load_factor,surface_load_z_N,dem_wall_force_z_N,fe_interface_load_z_N,force_balance_rel,"
+               "wall_mismatch_m,fe_interface_work_J,dem_interface_work_J,interface_energy_error_J,surface_load_work_J,"
+               "floor_force_z_N,roof_force_z_N,floor_settlement_mm,roof_settlement_mm,surface_settlement_mm,dem_kinetic_J,fe_kinetic_J,"
+               "dem_s,fe_s,exchange_s\n";
+        csv << std::setprecision(10);
+      }
+
+      if (root)
+        out << "Coupled DEM-FE: " << n_spheres << " spheres in the zone " << box_text(zone) << ", "
+            << interface.n_faces() << " FE faces as " << 2 * interface.n_faces() << " DEM triangles, "
+            << rigid_faces.size() << " rigid zone walls; FE " << result.n_fe_dofs << " dofs on "
+            << dealii::Utilities::MPI::n_mpi_processes(comm) << " rank(s).\n"
+            << "  FE step " << dem::fmt(dt_fe) << " s = " << result.sub_steps << " DEM steps of "
+            << dem::fmt(result.dem_time_step) << " s (critical " << dem::fmt(result.dem_critical_time_step)
+            << " s); " << result.fe_steps << " FE steps to " << dem::fmt(p.end_time) << " s.\n";
+
+      double dem_s = 0., fe_s = 0., exchange_s = 0.;
+      const fem::Point3 top_centre = {{0.5 * (p.solid.domain.x_range[0] + p.solid.domain.x_range[1]),
+                                       0.5 * (p.solid.domain.y_range[0] + p.solid.domain.y_range[1]), 0.}};
+      const bool surface_in_mesh = !(top_centre[0] > zone.lower[0] && top_centre[0] < zone.upper[0] &&
+                                     top_centre[1] > zone.lower[1] && top_centre[1] < zone.upper[1] &&
+                                     zone.upper[2] >= -tol);
+      auto monitor_row = [&](const ExchangeMonitors &m) {
+        const double time        = solid.time();
+        const double floor       = -interface.mean_displacement_on_plane(2, zone.lower[2])[2];
+        const double roof        = result.has_roof ? -interface.mean_displacement_on_plane(2, zone.upper[2])[2] : 0.;
+        const double floor_force = interface.load_on_plane(2, zone.lower[2])[2];
+        const double roof_force  = result.has_roof ? interface.load_on_plane(2, zone.upper[2])[2] : 0.;
+        const double surface     = surface_in_mesh ? -solid.point_values({top_centre})[0].displacement[2] : 0.;
+        const double surface_w   = solid.external_work() - m.fe_work;
+        const double fe_kinetic  = solid.kinetic_energy();
+        const double total_load  = solid.total_surface_load(time)[2];
+        double balance = 0.;
+        for (unsigned int d = 0; d < 3; ++d)
+          balance = std::max(balance, std::abs(m.dem_wall_force[d] - m.fe_interface_load[d]));
+        balance /= std::max(m.force_scale, 1e-300);
+        result.max_force_balance_error = std::max(result.max_force_balance_error, balance);
+        if (std::abs(surface_w) > 0.)
+          result.max_relative_interface_energy_error =
+            std::max(result.max_relative_interface_energy_error, std::abs(m.energy_error()) / std::abs(surface_w));
+        result.floor_settlement   = floor;
+        result.roof_settlement    = roof;
+        result.surface_settlement = surface;
+        result.surface_load_work  = surface_w;
+        if (root)
+        {
+          const double dem_kinetic = sim->energies().kinetic_translational + sim->energies().kinetic_rotational;
+          const double factor      = p.solid.surface_loads.empty() ? 0. : p.solid.surface_loads[0].history.value(time);
+          csv << time << ',' << factor << ',' << total_load << ',' << m.dem_wall_force[2] << ','
+              << m.fe_interface_load[2] << ',' << balance << ',' << m.max_wall_mismatch << ',' << m.fe_work << ',' << m.dem_work << ','
+              << m.energy_error() << ',' << surface_w << ',' << floor_force << ',' << roof_force << ',' << 1e3 * floor << ',' << 1e3 * roof << ','
+              << 1e3 * surface << ',' << dem_kinetic << ',' << fe_kinetic << ',' << dem_s << ',' << fe_s << ','
+              << exchange_s << '\n';
+        }
+      };
+
+      snapshot(0.);
+      monitor_row(interface.monitors());
+      const unsigned int vtu_every =
+        p.vtu_interval > 0. ? std::max(1u, static_cast<unsigned int>(std::lround(p.vtu_interval / dt_fe))) : 0u;
+      dem::ProgressReporter progress(out, result.fe_steps, root, "coupled");
+      for (unsigned int n = 1; n <= result.fe_steps; ++n)
+      {
+        Clock::time_point t0 = Clock::now();
+        interface.begin_interval(sim.get(), dt_fe);
+        exchange_s += seconds_since(t0);
+
+        t0 = Clock::now();
+        if (root)
+          sim->run_steps(result.sub_steps);
+        dem_s += seconds_since(t0);
+
+        t0 = Clock::now();
+        const ExchangeMonitors &m = interface.end_interval(sim.get(), dt_fe);
+        exchange_s += seconds_since(t0);
+
+        t0 = Clock::now();
+        solid.advance();
+        fe_s += seconds_since(t0);
+
+        t0 = Clock::now();
+        interface.fe_stepped();
+        exchange_s += seconds_since(t0);
+
+        if (n % p.monitor_interval == 0 || n == result.fe_steps)
+          monitor_row(m);
+        if ((vtu_every > 0 && n % vtu_every == 0) || n == result.fe_steps)
+          snapshot(solid.time());
+        progress.update(n);
+      }
+      progress.finish();
+
+      const ExchangeMonitors &m = interface.monitors();
+      result.dem_wall_force         = m.dem_wall_force;
+      result.fe_interface_work      = m.fe_work;
+      result.dem_interface_work     = m.dem_work;
+      result.interface_energy_error = m.energy_error();
+      result.dem_seconds            = dem_s;
+      result.fe_seconds             = fe_s;
+      result.exchange_seconds       = exchange_s;
+      result.total_seconds          = seconds_since(start);
+
+      if (root)
+      {
+        csv.close();
+        std::filesystem::rename(dir / "monitors.csv.incomplete", dir / "monitors.csv");
+        std::filesystem::rename(dir / "coupled.pvd.incomplete", dir / "coupled.pvd");
+        std::ostringstream s;
+        s << "Coupled DEM-FE run\n"
+          << "  spheres                      " << result.n_spheres << "\n"
+          << "  FE dofs, interface faces     " << result.n_fe_dofs << ", " << result.n_interface_faces << "\n"
+          << "  FE step, DEM step, N         " << dem::fmt(dt_fe) << " s, " << dem::fmt(result.dem_time_step)
+          << " s, " << result.sub_steps << "\n"
+          << "  FE steps                     " << result.fe_steps << "\n"
+          << "  floor settlement             " << dem::fmt(1e3 * result.floor_settlement, "%.6g") << " mm\n";
+        if (result.has_roof)
+          s << "  roof settlement              " << dem::fmt(1e3 * result.roof_settlement, "%.6g") << " mm\n";
+        s << "  surface settlement (centre)  " << dem::fmt(1e3 * result.surface_settlement, "%.6g") << " mm\n"
+          << "  DEM interface force z        " << dem::fmt(result.dem_wall_force[2], "%.6g") << " N\n"
+          << "  max force balance error      " << dem::fmt(result.max_force_balance_error) << " (relative)\n"
+          << "  interface energy error       " << dem::fmt(result.interface_energy_error) << " J of surface-load work "
+          << dem::fmt(result.surface_load_work) << " J (max ratio " << dem::fmt(result.max_relative_interface_energy_error)
+          << ")\n"
+          << "  time: DEM " << dem::fmt(dem_s) << " s, FE " << dem::fmt(fe_s) << " s, exchange " << dem::fmt(exchange_s)
+          << " s (" << dem::fmt(100. * exchange_s / std::max(dem_s, 1e-12), "%.2g") << " % of DEM), total "
+          << dem::fmt(result.total_seconds) << " s\n";
+        std::ofstream summary(dir / "summary.txt");
+        summary << s.str();
+        AssertThrow(summary, dealii::ExcMessage("Cannot write " + (dir / "summary.txt").string() + "."));
+        out << s.str();
+      }
+      return result;
+    }
+    catch (const std::exception &e)
+    {
+      if (root)
+        dem::mark_run_failed(dir.string(), {"monitors.csv", "coupled.pvd", "monitors.csv.incomplete", "coupled.pvd.incomplete"},
+                             "coupled", e.what());
+      throw;
+    }
+  }
+} // namespace interlock::coupling

@@ -1,0 +1,98 @@
+#ifndef interlock_coupling_coupled_scenario_h
+#define interlock_coupling_coupled_scenario_h
+
+// The coupled DEM–FE scenario: a DEM zone inside (or across) a layered deal.II continuum,
+// exchanging boundary forces and displacements every FE step through coupling::Interface.
+// A library function: the `interlock` executable (Scenario = coupled) and the tests call it.
+
+#include <fem/elastic_solid.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+
+namespace interlock::coupling
+{
+  /** `subsection Coupled` of a .prm file. */
+  struct CoupledParameters
+  {
+    /** Subsection FE domain: Mesh (with DEM zone), Layers, Boundary conditions, Load, Time, Solver. */
+    fem::ElasticSolidParameters solid;
+
+    /**
+     * Subsection DEM zone. The zone is the box Mesh/DEM zone of the FE domain, filled with a
+     * simple cubic lattice of equal spheres, touching each other and the zone's faces (each
+     * side of the zone must be a whole number of diameters). Under a load along a lattice
+     * axis, with the lattice axes on the box, each column of spheres is a chain of springs:
+     * the zone's constrained modulus is k_n / (2 r) (verification.md's equivalent continuum).
+     */
+    double sphere_radius        = 0.01;  ///< m
+    double density              = 2650.; ///< kg/m³
+    double normal_stiffness     = 1e6;   ///< k_n, N/m (sphere–sphere and sphere–wall)
+    double tangential_stiffness = 5e5;   ///< k_t, N/m
+    double friction             = 0.5;   ///< sphere–sphere μ
+    double wall_friction        = 0.;    ///< sphere–wall μ (FE faces and the rigid walls)
+    double restitution          = 0.5;   ///< of the contact dashpots
+    double local_damping        = 0.;    ///< PFC local damping α
+    double time_step_safety     = 0.2;   ///< Δt_D <= this × critical step
+
+    /** Subsection Coupling. */
+    unsigned int boundary_id = 6;     ///< FE faces that are DEM walls
+    unsigned int sub_steps   = 0;     ///< N = Δt_F / Δt_D; 0: the smallest N within the safety
+    double       end_time    = 0.1;   ///< s
+
+    /** Subsection Output. */
+    std::string  output_directory = "output/coupled";
+    double       vtu_interval     = 0.;  ///< s; 0: first and last state only
+    unsigned int monitor_interval = 1;   ///< FE steps between rows of monitors.csv
+
+    static void declare(dealii::ParameterHandler &prm);
+    /** Read `subsection Coupled` and check() it. */
+    void parse(dealii::ParameterHandler &prm);
+    /** What can be checked without the mesh; throws naming the entry. */
+    void check() const;
+  };
+
+  /** What a coupled run measured; identical on every rank. */
+  struct CoupledResult
+  {
+    unsigned int  fe_steps  = 0;
+    unsigned int  sub_steps = 0;
+    double        fe_time_step = 0., dem_time_step = 0., dem_critical_time_step = 0.;
+    std::uint64_t n_spheres = 0, n_interface_faces = 0, n_fe_dofs = 0;
+    /**
+     * Largest |Σ DEM wall force − Σ FE interface load| (any component) over the steps, relative
+     * to Σ_vertices |F̄| (ExchangeMonitors::force_scale).
+     */
+    double max_force_balance_error = 0.;
+    /** At the end: Σ DEM interface wall force (N, time-averaged over the last step). */
+    fem::Point3 dem_wall_force = {{0., 0., 0.}};
+    /** Interface work on the FE and of the DEM, and their difference E_int, J. */
+    double fe_interface_work = 0., dem_interface_work = 0., interface_energy_error = 0.;
+    /** Work of the FE surface loads and tractions, J (FE external work minus interface work). */
+    double surface_load_work = 0.;
+    /** Largest |E_int| over the run relative to the surface load work at that time. */
+    double max_relative_interface_energy_error = 0.;
+    /** Mean settlement (−u_z, m) of the zone's floor and roof (if FE faces), and of the top surface centre. */
+    double floor_settlement = 0., roof_settlement = 0., surface_settlement = 0.;
+    bool   has_roof = false;
+    /** Wall times, s: DEM sub-steps, FE steps, the exchange, the whole run. */
+    double dem_seconds = 0., fe_seconds = 0., exchange_seconds = 0., total_seconds = 0.;
+  };
+
+  /**
+   * Run the coupled scenario: FE setup, the DEM zone (lattice, rigid frictionless-or-not walls on
+   * the zone faces the FE does not cover, two deformable triangles per FE face), then the
+   * staggered loop of Interface to end_time. Writes into output_directory:
+   * used_parameters.prm; fe/solution.pvd (pvtu); dem/particles.pvd, dem/walls.pvd; coupled.pvd
+   * (both on one time axis); monitors.csv; summary.txt last. Collective; the DEM runs on rank 0.
+   */
+  CoupledResult run_coupled_scenario(const CoupledParameters &parameters, MPI_Comm mpi_communicator,
+                                     const std::string &used_parameters, std::ostream &out);
+} // namespace interlock::coupling
+
+#endif

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Bad input to the coupled scenario through the executable: each case edits one entry of the
+# coupled-column example and expects a non-zero exit, a message naming the entry, and no
+# finished-looking output (summary.txt, monitors.csv, coupled.pvd).
+#   bad_input.sh INTERLOCK_EXECUTABLE examples/coupled_column/column.prm
+set -u
+exe=$1
+base=$2
+source "$(cd "$(dirname "$0")" && pwd)/../check_helpers.sh"
+
+# case NAME EXPECTED_MESSAGE SED_EXPRESSION
+case_() {
+  local name=$1 expect=$2 edit=$3
+  local dir=$work/$name
+  mkdir -p "$dir"
+  local out="s|set Directory        = output/coupled_column|set Directory = $dir/out|"
+  sed -e "$out" -e "$edit" "$base" > "$dir/input.prm"
+  if cmp -s "$dir/input.prm" <(sed -e "$out" "$base"); then
+    failed=$((failed + 1)); echo "FAIL $name: the edit changed nothing (stale test)"; return
+  fi
+  "$exe" "$dir/input.prm" > "$dir/stdout" 2> "$dir/stderr"
+  local rc=$?
+  local msg
+  msg=$(tr '\n' ' ' < "$dir/stderr" | tr -s ' ')
+  local ok=1 why=""
+  if [[ $rc -eq 0 ]]; then ok=0; why="exit code 0"; fi
+  if [[ "$msg" != *"$expect"* ]]; then ok=0; why="$why; message lacks '$expect'"; fi
+  if [[ -e $dir/out/summary.txt || -e $dir/out/monitors.csv || -e $dir/out/coupled.pvd ]]; then
+    ok=0; why="$why; finished-looking output written"
+  fi
+  if ((ok)); then
+    passed=$((passed + 1)); echo "PASS $name (exit $rc): ${msg:0:200}"
+  else
+    failed=$((failed + 1)); echo "FAIL $name:$why"; echo "  stderr: $msg"
+  fi
+}
+
+case_ no_dem_zone "Coupled/FE domain/Mesh/DEM zone is empty" \
+  "s|set DEM zone          = 0, 0, -0.2, 0.2, 0.2, -0.1|set DEM zone =|"
+case_ radius_does_not_fit "Coupled/DEM zone/Sphere radius = 0.012 m" \
+  "s|set Sphere radius        = 0.01|set Sphere radius = 0.012|"
+case_ dem_step_above_critical "error: Coupled/Coupling/Sub-steps = 1 gives a DEM step" \
+  "s|set Time step = 1.8e-5|set Time step = 5e-5|"
+case_ gravity "Coupled/FE domain/Load/Gravity = 9.81" \
+  "s|set Gravity         = 0|set Gravity = 9.81|"
+case_ unknown_boundary_id "Coupled/Coupling/Boundary id = 7: the FE mesh has no face with boundary id 7" \
+  "s|set Boundary id = 6|set Boundary id = 7|"
+case_ faces_not_the_zone "Coupled/Coupling/Boundary id = 5: its FE faces span" \
+  "s|set Boundary id = 6|set Boundary id = 5|"
+case_ negative_stiffness "Coupled/DEM zone/Normal stiffness must be > 0" \
+  "s|set Normal stiffness     = 1e6|set Normal stiffness = -1e6|"
+case_ zone_outside_mesh "Coupled/FE domain/Mesh/DEM zone" \
+  "s|set DEM zone          = 0, 0, -0.2, 0.2, 0.2, -0.1|set DEM zone = 0, 0, -0.5, 0.2, 0.2, -0.1|"
+
+finish "coupling.bad_input"
