@@ -96,6 +96,11 @@ namespace interlock::coupling
     {
       prm.enter_subsection("FE domain");
       fem::ElasticSolidParameters::declare(prm);
+      // The exchange needs the FE's interface nodes to answer a force as the DEM's image of
+      // them does (Interface::run_dem): lumped mass here.
+      prm.enter_subsection("Time");
+      prm.set("Mass matrix", "lumped");
+      prm.leave_subsection();
       prm.leave_subsection();
 
       prm.enter_subsection("DEM zone");
@@ -200,6 +205,11 @@ namespace interlock::coupling
                 dealii::ExcMessage(path + "FE domain/Load/Gravity = " + dem::fmt(solid.gravity) +
                                    " m/s^2: the coupled scenario runs without gravity for now (the geostatic "
                                    "state of FE parts that rest on the DEM zone is not built yet). Set it to 0."));
+    AssertThrow(solid.lumped_mass,
+                dealii::ExcMessage(path + "FE domain/Time/Mass matrix = consistent: the coupled exchange moves each "
+                                          "interface vertex with its FE nodal mass between FE steps, which is the FE's "
+                                          "own answer only with a lumped mass matrix (with consistent mass the "
+                                          "sub-cycled exchange diverges). Set it to lumped (the default here)."));
     AssertThrow(positive(end_time), dealii::ExcMessage(path + "Coupling/End time must be > 0 s."));
     AssertThrow(end_time / solid.time_step <= 1e7,
                 dealii::ExcMessage(path + "Coupling/End time / FE domain/Time/Time step exceeds 1e7 FE steps."));
@@ -457,8 +467,7 @@ namespace interlock::coupling
         exchange_s += seconds_since(t0);
 
         t0 = Clock::now();
-        if (root)
-          sim->run_steps(result.sub_steps);
+        interface.run_dem(sim.get(), result.sub_steps, dt_fe);
         dem_s += seconds_since(t0);
 
         t0 = Clock::now();

@@ -20,7 +20,10 @@ namespace interlock::coupling
   /** `subsection Coupled` of a .prm file. */
   struct CoupledParameters
   {
-    /** Subsection FE domain: Mesh (with DEM zone), Layers, Boundary conditions, Load, Time, Solver. */
+    /**
+     * Subsection FE domain: Mesh (with DEM zone), Layers, Boundary conditions, Load, Time,
+     * Solver. Time/Mass matrix must be lumped (the default in this subsection).
+     */
     fem::ElasticSolidParameters solid;
 
     /**

@@ -53,6 +53,12 @@ namespace interlock::coupling
       acceleration_.assign(id_.size(), {});
       wall_   = displacement_;
       target_ = displacement_;
+      for (const std::size_t i : order)
+        mass_.push_back(to_vec(vertices[i].mass));
+      start_mismatch_.assign(id_.size(), {});
+      delta_.assign(id_.size(), {});
+      delta_rate_.assign(id_.size(), {});
+      force_now_.assign(id_.size(), {});
       load_.assign(id_.size(), {});
       for (const fem::InterfaceFace &f : faces)
       {
@@ -164,20 +170,80 @@ namespace interlock::coupling
     std::array<double, 2> shared{};
     if (is_root_)
     {
-    // The step moved the vertices under the constant load F̄.
-    double fe_work = 0., max_increment = 0.;
-    for (std::size_t i = 0; i < id_.size(); ++i)
-    {
-      const dem::Vec3 du = displacement_[i] - previous_displacement_[i];
-      fe_work += dot(load_[i], du);
-      max_increment = std::max(max_increment, norm(du));
-    }
-    monitors_.fe_work += fe_work;
-    shared = {{monitors_.fe_work, max_increment}};
+      // The step moved the vertices under the constant load F̄.
+      double fe_work = 0., max_increment = 0.;
+      for (std::size_t i = 0; i < id_.size(); ++i)
+      {
+        const dem::Vec3 du = displacement_[i] - previous_displacement_[i];
+        fe_work += dot(load_[i], du);
+        max_increment = std::max(max_increment, norm(du));
+      }
+      monitors_.fe_work += fe_work;
+      shared = {{monitors_.fe_work, max_increment}};
     }
     broadcast(shared.data(), 2, mpi_communicator_);
     monitors_.fe_work              = shared[0];
     monitors_.max_vertex_increment = shared[1];
+  }
+
+  void Interface::gather_vertex_forces(const dem::Simulation *simulation)
+  {
+    force_now_.assign(id_.size(), {});
+    for (std::size_t t = 0; t < triangle_.size(); ++t)
+    {
+      const dem::Wall &w = simulation->walls()[first_wall_ + t];
+      for (unsigned int k = 0; k < 3; ++k)
+        force_now_[triangle_[t][k]] += w.vertex_force[k];
+    }
+  }
+
+  void Interface::set_wall_velocities(dem::Simulation *simulation, const std::vector<dem::Vec3> &velocity)
+  {
+    for (std::size_t t = 0; t < triangle_.size(); ++t)
+    {
+      dem::Wall &w = simulation->walls()[first_wall_ + t];
+      for (unsigned int k = 0; k < 3; ++k)
+        w.vertex_velocity[k] = velocity[triangle_[t][k]];
+    }
+  }
+
+  void Interface::run_dem(dem::Simulation *simulation, const unsigned int n_sub, const double dt_fe)
+  {
+    if (!is_root_)
+      return;
+    const double           dt = dt_fe / n_sub;
+    std::vector<dem::Vec3> velocity(id_.size());
+    auto response = [&](const std::size_t i) { // δ̇ += ½ dt (F − F̄_old) / m, per component
+      for (int d = 0; d < 3; ++d)
+        if (mass_[i][d] > 0.)
+          delta_rate_[i][d] += 0.5 * dt * (force_now_[i][d] - load_[i][d]) / mass_[i][d];
+    };
+    double dem_work = 0.;
+    gather_vertex_forces(simulation);
+    for (unsigned int s = 0; s < n_sub; ++s)
+    {
+      const double tau = (s + 1) * dt;
+      for (std::size_t i = 0; i < id_.size(); ++i)
+      {
+        response(i);
+        delta_[i] += dt * delta_rate_[i];
+        const dem::Vec3 next = displacement_[i] + tau * velocity_[i] + (0.5 * tau * tau) * acceleration_[i] +
+                               (1. - tau / dt_fe) * start_mismatch_[i] + delta_[i];
+        velocity[i] = (1. / dt) * (next - wall_[i]);
+        wall_[i]    = next;
+        dem_work += 0.5 * dt * dot(force_now_[i], velocity[i]);
+      }
+      set_wall_velocities(simulation, velocity);
+      simulation->run_steps(1);
+      gather_vertex_forces(simulation);
+      for (std::size_t i = 0; i < id_.size(); ++i)
+      {
+        response(i);
+        dem_work += 0.5 * dt * dot(force_now_[i], velocity[i]);
+      }
+    }
+    target_ = wall_;
+    monitors_.dem_work += dem_work;
   }
 
   void Interface::begin_interval(dem::Simulation *simulation, const double dt_fe)
@@ -185,6 +251,12 @@ namespace interlock::coupling
     AssertThrow(dt_fe > 0., dealii::ExcMessage("Interface::begin_interval: the FE step must be > 0 s."));
     if (!is_root_)
       return;
+    for (std::size_t i = 0; i < id_.size(); ++i)
+    {
+      start_mismatch_[i] = wall_[i] - displacement_[i];
+      delta_[i]          = {};
+      delta_rate_[i]     = {};
+    }
     double mismatch = 0.;
     // Target: the FE position predicted at the interval's end (second order).
     for (std::size_t i = 0; i < id_.size(); ++i)
@@ -212,7 +284,6 @@ namespace interlock::coupling
     if (is_root_)
     {
       load_.assign(id_.size(), {});
-      double dem_work = 0.;
       for (std::size_t t = 0; t < triangle_.size(); ++t)
       {
         dem::Wall &w = simulation->walls()[first_wall_ + t];
@@ -220,8 +291,6 @@ namespace interlock::coupling
         {
           const std::size_t v = triangle_[t][k];
           load_[v] += (1. / dt_fe) * w.vertex_impulse[k];
-          // Σ_steps F·v Δt = impulse·v: the spheres' work on the walls.
-          dem_work += dot(w.vertex_impulse[k], w.vertex_velocity[k]);
           w.vertex_velocity[k] = {};
         }
         // Exactly at the target: the sub-steps reach it only to round-off.
@@ -230,7 +299,6 @@ namespace interlock::coupling
                        reference_[v[2]] + target_[v[2]]);
       }
       wall_ = target_;
-      monitors_.dem_work += dem_work;
       shared = {{monitors_.dem_work, monitors_.max_wall_mismatch}};
     }
     broadcast(shared.data(), 2, mpi_communicator_);

@@ -55,21 +55,18 @@ namespace interlock::coupling
    * (set_vertex_forces()). Every member function is collective; the Simulation pointer is
    * used on rank 0 only (other ranks may pass nullptr).
    *
-   * Time stepping (staggered, DEM first, explicit in the interface like central differences):
-   *  1. begin_interval(): from the FE state at t^n the walls' target is the predicted
-   *     position p^{n+1} = u^n + Δt_F v^n + ½ Δt_F² a^n; over the N DEM sub-steps each vertex
-   *     moves linearly from where it is to p^{n+1} (constant vertex velocity).
-   *  2. The DEM sub-steps accumulate the impulse on each vertex (trapezoidal, as the velocity
-   *     Verlet kicks).
+   * Time stepping (staggered, DEM first; docs/coupling.md):
+   *  1. begin_interval(): from the FE state at t^n each wall vertex is to follow the FE's
+   *     predicted path u^n + τ v^n + ½ τ² a^n (the start mismatch taken up over the interval).
+   *  2. run_dem(): the N DEM sub-steps one at a time; on top of the prediction each vertex
+   *     answers the change of the grains' force with its FE nodal mass (m δ̈ = F − F̄^{n−1/2});
+   *     the impulse on each vertex is accumulated (trapezoidal, as the velocity Verlet kicks).
    *  3. end_interval(): F̄ = impulse / Δt_F becomes the FE's vertex load, constant over the FE
    *     step (ElasticSolid::set_vertex_forces_step_constant()): the FE receives exactly the
-   *     impulse the DEM gave.
-   *  4. The FE steps (Newmark) from t^n to t^{n+1}.
-   * The walls trail the FE by the prediction error O(Δt_F² Δa) (monitored), which the next
-   * interval's target takes up. A plain "FE first" scheme — walls interpolated between known
-   * FE states, the FE loaded by the last interval's forces — is simpler but lags the forces
-   * by 1.5 Δt_F and creates energy at any Δt_F (docs/coupling.md shows both on a model
-   * problem); this one is stable while Δt_F resolves the interface's fastest mode.
+   *     impulse the grains gave.
+   *  4. The FE steps (Newmark, lumped mass) from t^n to t^{n+1}; fe_stepped() reads it.
+   * Sum of forces: exact. Energy: the grains' work on the walls and the FE's interface work
+   * differ by the prediction error, monitored (E_int) and falling as about Δt_F^3.3.
    */
   class Interface
   {
@@ -99,6 +96,17 @@ namespace interlock::coupling
      * read at construction or by fe_stepped()), reset the impulses.
      */
     void begin_interval(dem::Simulation *simulation, double dt_fe);
+
+    /**
+     * Rank 0: the @p n_sub DEM sub-steps of the interval, one at a time. Each interface vertex
+     * follows the FE prediction plus its own response, with the FE's nodal mass m, to the
+     * change of the grains' force against the load the FE assumed:
+     * m δ̈ = F(t) − F̄^{n−1/2} (velocity Verlet, the DEM's step). That is how the FE node will
+     * answer the new load over its step, so the walls and the FE stay together when the
+     * grains' force changes within an FE step (with Time/Mass matrix = lumped, to second
+     * order). Components the FE fixes follow the prediction only.
+     */
+    void run_dem(dem::Simulation *simulation, unsigned int n_sub, double dt_fe);
 
     /**
      * After the DEM sub-steps: put the walls exactly at their target, average the impulses
@@ -167,6 +175,11 @@ namespace interlock::coupling
     // Where the walls' vertices are (as a displacement from reference_) and their target.
     std::vector<dem::Vec3>                  wall_, target_;
     std::vector<dem::Vec3>                  load_; // F̄ on the FE for its next (or last) step
+    // Per vertex: FE nodal mass (0: fixed component), the start mismatch e = w − u, the
+    // response δ, δ̇ to the force change, the grains' force now (assembled from the walls).
+    std::vector<dem::Vec3>                  mass_, start_mismatch_, delta_, delta_rate_, force_now_;
+    void gather_vertex_forces(const dem::Simulation *simulation);
+    void set_wall_velocities(dem::Simulation *simulation, const std::vector<dem::Vec3> &velocity);
     std::vector<std::array<std::size_t, 4>> face_;
     // Per wall (two per face) its three local vertex indices.
     std::vector<std::array<std::size_t, 3>> triangle_;

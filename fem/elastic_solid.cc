@@ -231,11 +231,13 @@ namespace interlock::fem
                       &current_load,
                       &old_displacement,
                       &old_velocity,
-                      &vertex_force_in_state})
+                      &vertex_force_in_state,
+                      &mass_diagonal})
       v->reinit(locally_owned_dofs, mpi_communicator);
     surface_load_vectors.assign(parameters.surface_loads.size(), gravity_load);
     traction_load_vectors.assign(parameters.boundary_tractions.size(), gravity_load);
-    for (Vector *v : {&ghosted_displacement, &ghosted_velocity, &ghosted_acceleration, &ghosted_geostatic_displacement})
+    for (Vector *v : {&ghosted_displacement, &ghosted_velocity, &ghosted_acceleration, &ghosted_geostatic_displacement,
+                      &ghosted_mass_diagonal})
       v->reinit(locally_owned_dofs, locally_relevant_dofs, mpi_communicator);
 
     // Rigid-body modes for ML (translations and rotations about the domain's centre): the
@@ -342,6 +344,14 @@ namespace interlock::fem
               {
                 cell_stiffness(i, j) = cell_stiffness(j, i);
                 cell_mass(i, j)      = cell_mass(j, i);
+              }
+          if (parameters.lumped_mass)
+            for (unsigned int i = 0; i < n; ++i)
+              {
+                double row = 0.;
+                for (unsigned int j = 0; j < n; ++j)
+                  row += cell_mass(i, j), cell_mass(i, j) = 0.;
+                cell_mass(i, i) = row;
               }
 
           if (has_damping)
@@ -454,6 +464,12 @@ namespace interlock::fem
 
     for (Matrix *m : {&stiffness, &mass})
       m->compress(dealii::VectorOperation::add);
+    // The mass on each dof's diagonal, 0 where the dof is constrained (the coupling's nodal
+    // masses; with lumped mass, the whole mass of the dof).
+    for (const auto dof : locally_owned_dofs)
+      mass_diagonal[dof] = dynamic_constraints.is_constrained(dof) ? 0. : mass.diag_element(dof);
+    mass_diagonal.compress(dealii::VectorOperation::insert);
+    ghosted_mass_diagonal = mass_diagonal;
     if (has_absorbing_faces)
       static_stiffness.compress(dealii::VectorOperation::add);
     if (has_damping)

@@ -70,6 +70,11 @@ namespace interlock::fem
     Point3 velocity = {{0., 0., 0.}};
     /** Acceleration in m/s² (of the last Newmark step; zero before the first). */
     Point3 acceleration = {{0., 0., 0.}};
+    /**
+     * Mass on the diagonal of the mass matrix per component, kg (with Time/Mass matrix =
+     * lumped, the vertex's whole mass); 0 for a component the boundary conditions fix.
+     */
+    Point3 mass = {{0., 0., 0.}};
   };
 
   /**

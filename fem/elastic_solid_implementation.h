@@ -170,6 +170,8 @@ namespace interlock::fem
     // State from the loads, owned entries; ghosted copies for evaluation and output.
     Vector displacement, velocity, acceleration, geostatic_displacement;
     Vector ghosted_displacement, ghosted_velocity, ghosted_acceleration, ghosted_geostatic_displacement;
+    // Diagonal of the mass matrix, 0 on constrained dofs (InterfaceVertex::mass).
+    Vector mass_diagonal, ghosted_mass_diagonal;
     void
     update_ghosts();
 

@@ -101,7 +101,7 @@ namespace interlock::fem
     // Every rank lists the vertices of the boundary faces of its own cells (values from the
     // ghosted vectors, which hold every dof of those cells); rank 0 merges them by id, so a
     // vertex shared by cells or ranks appears once.
-    constexpr unsigned int per_vertex = 13;
+    constexpr unsigned int per_vertex = 16;
     std::vector<double>    local;
     std::map<dealii::types::global_dof_index, bool> listed;
     for (const auto &cell : dof_handler.active_cell_iterators())
@@ -123,6 +123,8 @@ namespace interlock::fem
                   local.push_back(ghosted_velocity[face->vertex_dof_index(v, d)]);
                 for (unsigned int d = 0; d < dim; ++d)
                   local.push_back(ghosted_acceleration[face->vertex_dof_index(v, d)]);
+                for (unsigned int d = 0; d < dim; ++d)
+                  local.push_back(ghosted_mass_diagonal[face->vertex_dof_index(v, d)]);
               }
 
     const std::vector<std::vector<double>> all =
@@ -139,6 +141,7 @@ namespace interlock::fem
               vertex.displacement[d] = from_rank[i + 4 + d];
               vertex.velocity[d]     = from_rank[i + 7 + d];
               vertex.acceleration[d] = from_rank[i + 10 + d];
+              vertex.mass[d]         = from_rank[i + 13 + d];
             }
           merged.emplace(vertex.id, vertex);
         }

@@ -359,6 +359,10 @@ namespace interlock::fem
       prm.declare_entry("Time step", "1e-3", Patterns::Double(), "Newmark time step (s).");
       prm.declare_entry("Newmark beta", "0.25", Patterns::Double(), "Newmark beta.");
       prm.declare_entry("Newmark gamma", "0.5", Patterns::Double(), "Newmark gamma.");
+      prm.declare_entry("Mass matrix",
+                        "consistent",
+                        Patterns::Selection("consistent|lumped"),
+                        "Consistent mass matrix, or row-sum lumped (diagonal) one.");
       prm.declare_entry("Minimum steps per load period",
                         "20",
                         Patterns::Integer(1),
@@ -496,6 +500,7 @@ namespace interlock::fem
     time_step                 = prm.get_double("Time step");
     newmark_beta              = prm.get_double("Newmark beta");
     newmark_gamma             = prm.get_double("Newmark gamma");
+    lumped_mass               = prm.get("Mass matrix") == "lumped";
     min_steps_per_load_period = prm.get_integer("Minimum steps per load period");
     prm.leave_subsection();
 

@@ -223,6 +223,12 @@ namespace interlock::fem
     /** Newmark β and γ; the average-acceleration rule 1/4, 1/2 is unconditionally stable. */
     double newmark_beta  = 0.25;
     double newmark_gamma = 0.5;
+    /**
+     * Row-sum lumped mass matrix instead of the consistent one (Time/Mass matrix = lumped):
+     * what the coupling uses, so that an FE interface node answers a change of the grains'
+     * force as the DEM's image of it does.
+     */
+    bool lumped_mass = false;
     /** A cyclic load or pulse must be resolved by at least this many steps per period. */
     unsigned int min_steps_per_load_period = 20;
 

@@ -39,8 +39,10 @@ case_ no_dem_zone "Coupled/FE domain/Mesh/DEM zone is empty" \
   "s|set DEM zone          = 0, 0, -0.2, 0.2, 0.2, -0.1|set DEM zone =|"
 case_ radius_does_not_fit "Coupled/DEM zone/Sphere radius = 0.012 m" \
   "s|set Sphere radius        = 0.01|set Sphere radius = 0.012|"
-case_ dem_step_above_critical "error: Coupled/Coupling/Sub-steps = 1 gives a DEM step" \
-  "s|set Time step = 1.8e-5|set Time step = 5e-5|"
+case_ dem_step_above_critical "error: Coupled/Coupling/Sub-steps = 5 gives a DEM step" \
+  "s|set Sub-steps   = 0|set Sub-steps = 5|"
+case_ consistent_mass "Coupled/FE domain/Time/Mass matrix = consistent" \
+  "s|set Mass matrix = lumped|set Mass matrix = consistent|"
 case_ gravity "Coupled/FE domain/Load/Gravity = 9.81" \
   "s|set Gravity         = 0|set Gravity = 9.81|"
 case_ unknown_boundary_id "Coupled/Coupling/Boundary id = 7: the FE mesh has no face with boundary id 7" \

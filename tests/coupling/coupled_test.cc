@@ -4,12 +4,16 @@
 // alone (MPI_COMM_SELF) and compares.
 
 #include <coupling/coupled_scenario.h>
+#include <fem/elastic_solid.h>
 
 #include "../fem/fem_test_helpers.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -41,13 +45,14 @@ namespace
     load.history.kind     = fem::LoadHistory::Kind::ramp;
     load.history.duration = 0.01;
     s.surface_loads       = {load};
-    s.time_step           = 1.8e-5;
+    s.time_step           = 2e-4;
+    s.lumped_mass         = true;
     p.sphere_radius       = 0.01;
     p.local_damping       = 0.3;
-    p.sub_steps           = 1;
+    p.sub_steps           = 0; // 11 DEM steps per FE step
     p.end_time            = 0.03;
     p.output_directory    = directory;
-    p.monitor_interval    = 10;
+    p.monitor_interval    = 1;
     return p;
   }
 
@@ -88,8 +93,66 @@ TEST(Coupled, ColumnTransfersTheLoadThroughTheDemZone)
   EXPECT_LT(error, 0.01);
   report("coupling.column: subgrade settlement %.5g mm vs q H / M = %.5g mm: %.2f %% (< 1 %%) -> %s\n",
          1e3 * r.floor_settlement, 1e3 * closed, 100. * error, verdict(error < 0.01));
+  // What the scenario promises to write, and every file coupled.pvd names exists.
+  if (rank() == 0)
+  {
+    const std::filesystem::path dir(p.output_directory);
+    for (const char *file : {"coupled.pvd", "monitors.csv", "summary.txt", "used_parameters.prm", "fe/solution.pvd",
+                             "dem/particles.pvd", "dem/walls.pvd"})
+      EXPECT_TRUE(std::filesystem::exists(dir / file)) << file;
+    std::ifstream     pvd(dir / "coupled.pvd");
+    const std::string text((std::istreambuf_iterator<char>(pvd)), std::istreambuf_iterator<char>());
+    const std::regex  entry("file=\"([^\"]+)\"");
+    unsigned int      n = 0;
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), entry); it != std::sregex_iterator(); ++it, ++n)
+      EXPECT_TRUE(std::filesystem::exists(dir / (*it)[1].str())) << (*it)[1].str();
+    EXPECT_EQ(n, 6u); // first and last state, three parts each
+  }
   report("coupling.column: N = %u, dt_F = %.3g s, %u FE steps; DEM %.3g s, FE %.3g s, exchange %.3g s\n",
          r.sub_steps, r.fe_time_step, r.fe_steps, r.dem_seconds, r.fe_seconds, r.exchange_seconds);
+}
+
+TEST(Coupled, InterfaceEnergyErrorFallsWithTheFeStep)
+{
+  // Same column, FE steps of 2e-4 s (N = 11) and 1e-4 s (N = 6): the staggered exchange's
+  // energy error must shrink (measured: by 10x, about Δt_F^3.3).
+  std::ostringstream          log;
+  coupling::CoupledParameters p = column("coupled_test_energy_np" + std::to_string(n_ranks()));
+  const coupling::CoupledResult coarse = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
+  p.solid.time_step                    = 1e-4;
+  const coupling::CoupledResult fine   = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
+  const double ratio = std::abs(coarse.interface_energy_error) / std::abs(fine.interface_energy_error);
+  EXPECT_GT(ratio, 2.);
+  report("coupling.energy: interface energy error %.3g J (dt_F = %.0e s, N = %u), %.3g J (dt_F = %.0e s, N = %u): "
+         "ratio %.3g (> 2) -> %s\n",
+         coarse.interface_energy_error, coarse.fe_time_step, coarse.sub_steps, fine.interface_energy_error,
+         fine.fe_time_step, fine.sub_steps, ratio, verdict(ratio > 2.));
+}
+
+TEST(Coupled, EquivalentContinuumGivesTheSameSurfaceSettlement)
+{
+  // Replace the DEM block by an FE layer of its homogenised stiffness: each column of the
+  // lattice is a chain of n_z − 1 sphere contacts and 2 wall contacts, all k_n, over the
+  // height H = n_z d, so M = k_n H / ((n_z + 1) d²) = 41.67 MPa (ν = 0, no lateral coupling).
+  // The far-field settlement (top surface centre) must agree within 5 % (issue 7).
+  std::ostringstream            log;
+  const coupling::CoupledParameters p = column("coupled_test_equivalent_np" + std::to_string(n_ranks()));
+  const coupling::CoupledResult     r = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
+
+  const double d = 2. * p.sphere_radius, h = 0.1, n_z = h / d;
+  const double m_zone = p.normal_stiffness * h / ((n_z + 1.) * d * d);
+  fem::ElasticSolidParameters fe = p.solid;
+  fe.domain.dem_zone.reset();
+  fe.domain.layers[1].material = material(m_zone, 0., 2000.);
+  fem::ElasticSolid solid(fe, MPI_COMM_WORLD);
+  solid.setup();
+  solid.solve_static(p.solid.surface_loads[0].history.peak_time());
+  const double equivalent = -solid.point_values({{{0.1, 0.1, 0.}}})[0].displacement[2];
+  const double difference = std::abs(r.surface_settlement - equivalent) / equivalent;
+  EXPECT_LT(difference, 0.05);
+  report("coupling.equivalent: surface settlement coupled %.5g mm, FE with the zone as M = %.4g MPa %.5g mm: "
+         "%.2f %% (< 5 %%) -> %s\n",
+         1e3 * r.surface_settlement, 1e-6 * m_zone, 1e3 * equivalent, 100. * difference, verdict(difference < 0.05));
 }
 
 TEST(Coupled, TwoRanksGiveTheResultOfOne)
