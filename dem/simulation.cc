@@ -1047,13 +1047,26 @@ namespace interlock::dem
           }
         }
 
+      // Face points of the deformable triangles this sphere touches: one contact per point
+      // (a sphere over an edge or corner shared by several triangles touches the first).
+      std::array<Vec3, 8> face_points;
+      unsigned int        n_face_points = 0;
       for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
       {
-        const Wall  &wall = walls_[wall_index_[k]];
-        const Vec3   c    = wall.closest_point(x[i]);
+        const Wall &wall     = walls_[wall_index_[k]];
+        Vec3        c;
+        bool        touching = true;
+        if (wall.deformable())
+        {
+          touching = wall.face_point(x[i], c);
+          for (unsigned int q = 0; touching && q < n_face_points; ++q)
+            touching = norm_square(c - face_points[q]) > 1e-18 * r[i] * r[i];
+        }
+        else
+          c = wall.closest_point(x[i]);
         const Vec3   dx   = c - x[i];
         const double d_sq = norm_square(dx);
-        if (d_sq >= r[i] * r[i] || d_sq == 0.)
+        if (!touching || d_sq >= r[i] * r[i] || d_sq == 0.)
         {
           if (norm_square(wall_force_[k]) > 0.) // the contact just opened
           {
@@ -1066,6 +1079,8 @@ namespace interlock::dem
           wall_xi_[k]    = {};
           continue;
         }
+        if (wall.deformable() && n_face_points < face_points.size())
+          face_points[n_face_points++] = c;
         const double d      = std::sqrt(d_sq);
         const Vec3   normal = (1. / d) * dx;
         const Vec3   point  = x[i] + (r[i] - 0.5 * (r[i] - d)) * normal;
@@ -1378,7 +1393,16 @@ namespace interlock::dem
     for (std::size_t i = 0; i + 1 < wall_offset_.size(); ++i)
       for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
       {
-        const Vec3   c  = walls_[wall_index_[k]].closest_point(x[i]);
+        const Wall &wall = walls_[wall_index_[k]];
+        Vec3        c;
+        if (wall.deformable())
+        {
+          // Face contacts only, one per point (as the time loop): a skipped one holds no force.
+          if (!wall.face_point(x[i], c) || norm_square(wall_force_[k]) == 0.)
+            continue;
+        }
+        else
+          c = wall.closest_point(x[i]);
         const double d  = norm(c - x[i]);
         const double overlap = r[i] - d;
         if (overlap <= 0. || d == 0.)

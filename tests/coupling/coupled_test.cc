@@ -73,12 +73,12 @@ TEST(Coupled, ColumnTransfersTheLoadThroughTheDemZone)
          r.max_force_balance_error, verdict(r.max_force_balance_error < 1e-12));
 
   // At rest, the floor and roof carry q A each, in opposite directions: the DEM block is in
-  // balance. The residual is what still vibrates (measured 0.13 % of q A); 1 %.
+  // balance. The residual is what still vibrates (measured 0.4 % of q A); 1 %.
   const double qA = 10e3 * 0.04;
   EXPECT_LT(std::abs(r.dem_wall_force[2]), 0.01 * qA);
 
   // Interface energy: what the exchange created or lost, against the work of the load
-  // (measured 1e-5 of it); 1 %.
+  // (measured 1.8e-3 of it at N = 11); 1 %.
   const double energy = std::abs(r.interface_energy_error) / r.surface_load_work;
   EXPECT_LT(energy, 0.01);
   report("coupling.column: interface energy error %.3g J = %.2e of the load's work %.3g J (< 1e-2) -> %s\n",
@@ -115,7 +115,7 @@ TEST(Coupled, ColumnTransfersTheLoadThroughTheDemZone)
 TEST(Coupled, InterfaceEnergyErrorFallsWithTheFeStep)
 {
   // Same column, FE steps of 2e-4 s (N = 11) and 1e-4 s (N = 6): the staggered exchange's
-  // energy error must shrink (measured: by 10x, about Δt_F^3.3).
+  // energy error must shrink (measured: by 9.7x, about Δt_F^3.3).
   std::ostringstream          log;
   coupling::CoupledParameters p = column("coupled_test_energy_np" + std::to_string(n_ranks()));
   const coupling::CoupledResult coarse = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);

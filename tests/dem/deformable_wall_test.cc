@@ -78,3 +78,36 @@ TEST(DeformableWall, VertexForcesSplitTheForceAndCarryTheWallsWork)
   const double dissipated = e.dissipated_friction + e.dissipated_viscous + std::abs(e.work_by_walls);
   EXPECT_LT(std::abs(sim.energy_balance_error()), 1e-3 * dissipated);
 }
+
+TEST(DeformableWall, ASphereOverASharedEdgeOrCornerTouchesOnce)
+{
+  // A 2 x 2 patch of unit squares, each two triangles split along its diagonal (as the
+  // coupling splits FE faces): a sphere resting above the middle vertex (8 triangles meet),
+  // above a shared diagonal and above an edge between squares carries its weight once.
+  for (const Vec3 centre : {Vec3{1., 1., 0.}, Vec3{0.5, 0.5, 0.}, Vec3{1., 0.5, 0.}, Vec3{0.3, 0.6, 0.}})
+  {
+    Simulation sim(ContactModel::linear(linear_spring(1e5, 5e4, 0.3, 0.3), linear_spring(1e5, 5e4, 0.3, 0.3)),
+                   settings(2e-6, {0., 0., -9.81}));
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+      {
+        const Vec3 p0{1. * a, 1. * b, 0.}, p1{a + 1., 1. * b, 0.}, p2{a + 1., b + 1., 0.}, p3{1. * a, b + 1., 0.};
+        sim.walls().push_back(Wall::deformable_triangle(p0, p1, p2));
+        sim.walls().push_back(Wall::deformable_triangle(p0, p2, p3));
+      }
+    const double r = 0.01, rho = 2650.;
+    sim.spheres().add(0, centre + Vec3{0., 0., r - 1e-6}, r, rho);
+    sim.setup();
+    sim.run_steps(100000); // settles (restitution 0.3)
+    Vec3 total;
+    for (const Wall &w : sim.walls())
+      total += w.force;
+    const double weight = sphere_mass(r, rho) * 9.81;
+    std::printf("deformable wall: sphere over (%.1f, %.1f): wall force %.6g N, weight %.6g N, %zu contact(s)\n",
+                centre.x, centre.y, -total.z, weight, sim.contacts().size());
+    EXPECT_LT(rel(-total.z, weight), 1e-6);
+    // One spring: the overlap is m g / k_n (two or eight springs would share the weight).
+    ASSERT_EQ(sim.contacts().size(), 1u);
+    EXPECT_LT(rel(sim.contacts()[0].overlap, weight / 1e5), 1e-6);
+  }
+}
