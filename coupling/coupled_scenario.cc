@@ -10,6 +10,7 @@
 
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
 
 #include <algorithm>
 #include <chrono>
@@ -138,6 +139,9 @@ namespace interlock::coupling
       prm.declare_entry("VTU interval", "0", Double(0.),
                         "Simulated time between snapshots of both sides (s); 0: first and last only.");
       prm.declare_entry("Monitor interval", "1", Integer(1), "FE steps between rows of monitors.csv.");
+      prm.declare_entry("Monitor points", "", dealii::Patterns::Anything(),
+                        "FE points whose sigma_zz goes to monitors.csv, as 'x, y, z; x, y, z' (m); each "
+                        "must lie in the FE mesh (not in the DEM zone).");
       prm.leave_subsection();
     }
     prm.leave_subsection();
@@ -173,6 +177,23 @@ namespace interlock::coupling
       output_directory = prm.get("Directory");
       vtu_interval     = prm.get_double("VTU interval");
       monitor_interval = prm.get_integer("Monitor interval");
+      monitor_points.clear();
+      for (const std::string &item : dealii::Utilities::split_string_list(prm.get("Monitor points"), ';'))
+      {
+        if (item.empty())
+          continue;
+        const std::vector<std::string> xyz = dealii::Utilities::split_string_list(item, ',');
+        fem::Point3                    point{};
+        bool                           ok = xyz.size() == 3;
+        for (unsigned int d = 0; ok && d < 3; ++d)
+        {
+          std::istringstream in(xyz[d]);
+          ok = static_cast<bool>(in >> point[d]) && (in >> std::ws).eof();
+        }
+        AssertThrow(ok, dealii::ExcMessage(path + "Output/Monitor points: '" + item +
+                                           "' is not 'x, y, z' in m (points separated by ';')."));
+        monitor_points.push_back(point);
+      }
       prm.leave_subsection();
     }
     prm.leave_subsection();
@@ -256,13 +277,20 @@ namespace interlock::coupling
       const fem::Box3 &zone = *p.solid.domain.dem_zone;
       const fem::Box3 &box  = interface.bounding_box();
       const double     tol  = 1e-9 * (p.solid.domain.total_thickness() + 1.);
-      bool             matches = true;
+      // The FE faces must lie on the zone's faces: inside its box, and all their area in its
+      // six planes.
+      bool   inside = true;
+      double on_planes = 0.;
       for (unsigned int k = 0; k < 3; ++k)
-        matches = matches && std::abs(box.lower[k] - zone.lower[k]) < tol && std::abs(box.upper[k] - zone.upper[k]) < tol;
-      AssertThrow(matches, dealii::ExcMessage(path + "Coupling/Boundary id = " + std::to_string(p.boundary_id) +
-                                              ": its FE faces span " + box_text(box) +
-                                              ", which is not the DEM zone " + box_text(zone) +
-                                              " (FE domain/Mesh/DEM zone). Give the id of the zone's faces (6)."));
+      {
+        inside = inside && box.lower[k] > zone.lower[k] - tol && box.upper[k] < zone.upper[k] + tol;
+        on_planes += interface.area_on_plane(k, zone.lower[k]) + interface.area_on_plane(k, zone.upper[k]);
+      }
+      const double fe_area = solid.boundary_face_count_and_area(p.boundary_id).second;
+      AssertThrow(inside && std::abs(on_planes - fe_area) <= 1e-9 * fe_area,
+                  dealii::ExcMessage(path + "Coupling/Boundary id = " + std::to_string(p.boundary_id) +
+                                     ": its FE faces span " + box_text(box) + ", which is not on the faces of the DEM zone " +
+                                     box_text(zone) + " (FE domain/Mesh/DEM zone). Give the id of the zone's faces (6)."));
       result.n_interface_faces = interface.n_faces();
 
       // Zone faces the FE covers become deformable walls; the others rigid walls. A face
@@ -282,7 +310,8 @@ namespace interlock::coupling
           if (area < 1e-9 * full)
             rigid_faces.push_back({axis, upper});
         }
-      result.has_roof = interface.area_on_plane(2, zone.upper[2]) > 0.;
+      result.has_roof  = interface.area_on_plane(2, zone.upper[2]) > 0.;
+      result.has_floor = interface.area_on_plane(2, zone.lower[2]) > 0.;
 
       // --- DEM (rank 0) -------------------------------------------------------------------
       std::unique_ptr<dem::Simulation> sim;
@@ -402,7 +431,10 @@ namespace interlock::coupling
         csv << "time_s,load_factor,surface_load_z_N,dem_wall_force_z_N,fe_interface_load_z_N,force_balance_rel,"
                "wall_mismatch_m,fe_interface_work_J,dem_interface_work_J,interface_energy_error_J,surface_load_work_J,"
                "floor_force_z_N,roof_force_z_N,floor_settlement_mm,roof_settlement_mm,surface_settlement_mm,dem_kinetic_J,fe_kinetic_J,"
-               "dem_s,fe_s,exchange_s\n";
+               "dem_s,fe_s,exchange_s";
+        for (std::size_t k = 0; k < p.monitor_points.size(); ++k)
+          csv << ",sigma_zz_kPa_" << k + 1;
+        csv << "\n";
         csv << std::setprecision(10);
       }
 
@@ -423,9 +455,9 @@ namespace interlock::coupling
                                      zone.upper[2] >= -tol);
       auto monitor_row = [&](const ExchangeMonitors &m) {
         const double time        = solid.time();
-        const double floor       = -interface.mean_displacement_on_plane(2, zone.lower[2])[2];
+        const double floor       = result.has_floor ? -interface.mean_displacement_on_plane(2, zone.lower[2])[2] : 0.;
         const double roof        = result.has_roof ? -interface.mean_displacement_on_plane(2, zone.upper[2])[2] : 0.;
-        const double floor_force = interface.load_on_plane(2, zone.lower[2])[2];
+        const double floor_force = result.has_floor ? interface.load_on_plane(2, zone.lower[2])[2] : 0.;
         const double roof_force  = result.has_roof ? interface.load_on_plane(2, zone.upper[2])[2] : 0.;
         const double surface     = surface_in_mesh ? -solid.point_values({top_centre})[0].displacement[2] : 0.;
         const double surface_w   = solid.external_work() - m.fe_work;
@@ -439,6 +471,12 @@ namespace interlock::coupling
         if (std::abs(surface_w) > 0.)
           result.max_relative_interface_energy_error =
             std::max(result.max_relative_interface_energy_error, std::abs(m.energy_error()) / std::abs(surface_w));
+        std::vector<double> sigma;
+        if (!p.monitor_points.empty())
+          for (const fem::PointValues &v : solid.point_values(p.monitor_points))
+            sigma.push_back(v.stress[2]);
+        result.monitor_times.push_back(time);
+        result.monitor_sigma_zz.push_back(sigma);
         result.floor_settlement   = floor;
         result.roof_settlement    = roof;
         result.surface_settlement = surface;
@@ -451,7 +489,10 @@ namespace interlock::coupling
               << m.fe_interface_load[2] << ',' << balance << ',' << m.max_wall_mismatch << ',' << m.fe_work << ',' << m.dem_work << ','
               << m.energy_error() << ',' << surface_w << ',' << floor_force << ',' << roof_force << ',' << 1e3 * floor << ',' << 1e3 * roof << ','
               << 1e3 * surface << ',' << dem_kinetic << ',' << fe_kinetic << ',' << dem_s << ',' << fe_s << ','
-              << exchange_s << '\n';
+              << exchange_s;
+          for (const double value : sigma)
+            csv << ',' << 1e-3 * value;
+          csv << '\n';
         }
       };
 
@@ -511,8 +552,9 @@ namespace interlock::coupling
           << "  FE dofs, interface faces     " << result.n_fe_dofs << ", " << result.n_interface_faces << "\n"
           << "  FE step, DEM step, N         " << dem::fmt(dt_fe) << " s, " << dem::fmt(result.dem_time_step)
           << " s, " << result.sub_steps << "\n"
-          << "  FE steps                     " << result.fe_steps << "\n"
-          << "  floor settlement             " << dem::fmt(1e3 * result.floor_settlement, "%.6g") << " mm\n";
+          << "  FE steps                     " << result.fe_steps << "\n";
+        if (result.has_floor)
+          s << "  floor settlement             " << dem::fmt(1e3 * result.floor_settlement, "%.6g") << " mm\n";
         if (result.has_roof)
           s << "  roof settlement              " << dem::fmt(1e3 * result.roof_settlement, "%.6g") << " mm\n";
         s << "  surface settlement (centre)  " << dem::fmt(1e3 * result.surface_settlement, "%.6g") << " mm\n"

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace interlock::coupling
 {
@@ -52,6 +53,8 @@ namespace interlock::coupling
     std::string  output_directory = "output/coupled";
     double       vtu_interval     = 0.;  ///< s; 0: first and last state only
     unsigned int monitor_interval = 1;   ///< FE steps between rows of monitors.csv
+    /** FE points whose σ_zz (from the loads) goes to monitors.csv and CoupledResult, m. */
+    std::vector<fem::Point3> monitor_points;
 
     static void declare(dealii::ParameterHandler &prm);
     /** Read `subsection Coupled` and check() it. */
@@ -82,7 +85,10 @@ namespace interlock::coupling
     double max_relative_interface_energy_error = 0.;
     /** Mean settlement (−u_z, m) of the zone's floor and roof (if FE faces), and of the top surface centre. */
     double floor_settlement = 0., roof_settlement = 0., surface_settlement = 0.;
-    bool   has_roof = false;
+    bool   has_roof = false, has_floor = false;
+    /** Times of the rows of monitors.csv, s, and σ_zz at each monitor point there, Pa (tension +). */
+    std::vector<double>              monitor_times;
+    std::vector<std::vector<double>> monitor_sigma_zz;
     /** Wall times, s: DEM sub-steps, FE steps, the exchange, the whole run. */
     double dem_seconds = 0., fe_seconds = 0., exchange_seconds = 0., total_seconds = 0.;
   };

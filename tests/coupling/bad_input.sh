@@ -47,7 +47,7 @@ case_ gravity "Coupled/FE domain/Load/Gravity = 9.81" \
   "s|set Gravity         = 0|set Gravity = 9.81|"
 case_ unknown_boundary_id "Coupled/Coupling/Boundary id = 7: the FE mesh has no face with boundary id 7" \
   "s|set Boundary id = 6|set Boundary id = 7|"
-case_ faces_not_the_zone "Coupled/Coupling/Boundary id = 5: its FE faces span" \
+case_ faces_not_the_zone "Coupled/Coupling/Boundary id = 5: its FE faces span [0, 0.2] x [0, 0.2]" \
   "s|set Boundary id = 6|set Boundary id = 5|"
 case_ negative_stiffness "Coupled/DEM zone/Normal stiffness must be > 0" \
   "s|set Normal stiffness     = 1e6|set Normal stiffness = -1e6|"

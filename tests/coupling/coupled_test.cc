@@ -168,9 +168,9 @@ TEST(Coupled, TwoRanksGiveTheResultOfOne)
     p.output_directory                  = "coupled_test_ranks_np1";
     const coupling::CoupledResult one   = coupling::run_coupled_scenario(p, MPI_COMM_SELF, "", log);
     const double                  scale = std::abs(one.floor_settlement);
-    // CG to 1e-10 on different partitions: the states agree to the solver tolerance.
-    EXPECT_LT(std::abs(two.floor_settlement - one.floor_settlement), 1e-8 * scale);
-    EXPECT_LT(std::abs(two.roof_settlement - one.roof_settlement), 1e-8 * std::abs(one.roof_settlement));
+    // Issue 7: identical to 1e-10 (measured 1e-13; CG stops at 1e-10 on different partitions).
+    EXPECT_LT(std::abs(two.floor_settlement - one.floor_settlement), 1e-10 * scale);
+    EXPECT_LT(std::abs(two.roof_settlement - one.roof_settlement), 1e-10 * std::abs(one.roof_settlement));
     EXPECT_LT(std::abs(two.dem_wall_force[2] - one.dem_wall_force[2]), 1e-6 * 400.);
     std::printf("coupling.ranks: floor settlement on 2 ranks %.12g mm, on 1 rank %.12g mm (rel. diff %.2e)\n",
                 1e3 * two.floor_settlement, 1e3 * one.floor_settlement,
