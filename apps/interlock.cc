@@ -4,6 +4,7 @@
 #include <coupling/coupled_scenario.h>
 #include <coupling/coupling_info.h>
 #include <dem/direct_shear.h>
+#include <dem/format.h>
 #include <dem/geogrid_tensile.h>
 #include <dem/granular_box.h>
 #include <dem/parameters.h>
@@ -52,21 +53,6 @@ namespace
     interlock::coupling::CoupledParameters::declare(prm);
   }
 
-  /** The part of a deal.II exception a user needs: the "Additional information" text. */
-  std::string user_message(const std::exception &e)
-  {
-    std::string text = e.what();
-    const std::string marker = "Additional information:";
-    if (const auto pos = text.find(marker); pos != std::string::npos)
-    {
-      text = text.substr(pos + marker.size());
-      if (const auto stack = text.find("Stacktrace:"); stack != std::string::npos)
-        text = text.substr(0, stack);
-    }
-    const auto first = text.find_first_not_of(" \n\t");
-    const auto last  = text.find_last_not_of(" \n\t-");
-    return first == std::string::npos ? text : text.substr(first, last - first + 1);
-  }
 
   /** Parse @p file; throws std::runtime_error with a message that names the file and line. */
   void parse(dealii::ParameterHandler &prm, const std::string &file)
@@ -79,7 +65,7 @@ namespace
     }
     catch (const std::exception &e)
     {
-      throw std::runtime_error("Input file '" + file + "': " + user_message(e) +
+      throw std::runtime_error("Input file '" + file + "': " + interlock::dem::user_message(e) +
                                "\n(`interlock --print-parameters` lists every valid entry.)");
     }
   }
@@ -225,7 +211,7 @@ int main(int argc, char **argv)
   }
   catch (const std::exception &e)
   {
-    std::cerr << "\ninterlock: error: " << user_message(e) << std::endl;
+    std::cerr << "\ninterlock: error: " << interlock::dem::user_message(e) << std::endl;
     return 1;
   }
   catch (...)

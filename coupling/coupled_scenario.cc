@@ -42,22 +42,6 @@ namespace interlock::coupling
       return s.str();
     }
 
-    // The "Additional information" of a deal.II exception (what a user needs), else what().
-    std::string user_message(const std::exception &e)
-    {
-      std::string       text   = e.what();
-      const std::string marker = "Additional information:";
-      if (const auto pos = text.find(marker); pos != std::string::npos)
-      {
-        text = text.substr(pos + marker.size());
-        if (const auto stack = text.find("Stacktrace:"); stack != std::string::npos)
-          text = text.substr(0, stack);
-      }
-      const auto first = text.find_first_not_of(" \n\t");
-      const auto last  = text.find_last_not_of(" \n\t-");
-      return first == std::string::npos ? text : text.substr(first, last - first + 1);
-    }
-
     // Spheres per side of the lattice: the side must be a whole number of diameters.
     unsigned int lattice_count(const double side, const double diameter, const char axis)
     {
@@ -271,7 +255,7 @@ namespace interlock::coupling
       catch (const std::exception &e)
       {
         AssertThrow(false, dealii::ExcMessage(path + "Coupling/Boundary id = " + std::to_string(p.boundary_id) +
-                                              ": " + user_message(e)));
+                                              ": " + dem::user_message(e)));
       }
       Interface &interface = *interface_owner;
       const fem::Box3 &zone = *p.solid.domain.dem_zone;
@@ -372,7 +356,7 @@ namespace interlock::coupling
       }
       catch (const std::exception &e)
       {
-        dem_error = user_message(e);
+        dem_error = dem::user_message(e);
       }
       // Rank 0's checks above may have thrown; every rank throws with it.
       dem_error = dealii::Utilities::MPI::broadcast(comm, dem_error, 0);

@@ -51,8 +51,7 @@ namespace interlock::coupling
       previous_displacement_ = displacement_;
       velocity_.assign(id_.size(), {});
       acceleration_.assign(id_.size(), {});
-      wall_   = displacement_;
-      target_ = displacement_;
+      wall_ = displacement_;
       for (const std::size_t i : order)
         mass_.push_back(to_vec(vertices[i].mass));
       start_mismatch_.assign(id_.size(), {});
@@ -167,23 +166,13 @@ namespace interlock::coupling
   void Interface::fe_stepped()
   {
     read_fe_state();
-    std::array<double, 2> shared{};
+    double fe_work = 0.;
     if (is_root_)
-    {
       // The step moved the vertices under the constant load F̄.
-      double fe_work = 0., max_increment = 0.;
       for (std::size_t i = 0; i < id_.size(); ++i)
-      {
-        const dem::Vec3 du = displacement_[i] - previous_displacement_[i];
-        fe_work += dot(load_[i], du);
-        max_increment = std::max(max_increment, norm(du));
-      }
-      monitors_.fe_work += fe_work;
-      shared = {{monitors_.fe_work, max_increment}};
-    }
-    broadcast(shared.data(), 2, mpi_communicator_);
-    monitors_.fe_work              = shared[0];
-    monitors_.max_vertex_increment = shared[1];
+        fe_work += dot(load_[i], displacement_[i] - previous_displacement_[i]);
+    broadcast(&fe_work, 1, mpi_communicator_);
+    monitors_.fe_work += fe_work;
   }
 
   void Interface::gather_vertex_forces(const dem::Simulation *simulation)
@@ -242,7 +231,6 @@ namespace interlock::coupling
         dem_work += 0.5 * dt * dot(force_now_[i], velocity[i]);
       }
     }
-    target_ = wall_;
     monitors_.dem_work += dem_work;
   }
 
@@ -251,36 +239,22 @@ namespace interlock::coupling
     AssertThrow(dt_fe > 0., dealii::ExcMessage("Interface::begin_interval: the FE step must be > 0 s."));
     if (!is_root_)
       return;
+    double mismatch = 0.;
     for (std::size_t i = 0; i < id_.size(); ++i)
     {
       start_mismatch_[i] = wall_[i] - displacement_[i];
+      mismatch           = std::max(mismatch, norm(start_mismatch_[i]));
       delta_[i]          = {};
       delta_rate_[i]     = {};
     }
-    double mismatch = 0.;
-    // Target: the FE position predicted at the interval's end (second order).
-    for (std::size_t i = 0; i < id_.size(); ++i)
-    {
-      mismatch   = std::max(mismatch, norm(wall_[i] - displacement_[i]));
-      target_[i] = displacement_[i] + dt_fe * velocity_[i] + (0.5 * dt_fe * dt_fe) * acceleration_[i];
-    }
     monitors_.max_wall_mismatch = mismatch;
-    const double inv_dt = 1. / dt_fe;
     for (std::size_t t = 0; t < triangle_.size(); ++t)
-    {
-      dem::Wall &w = simulation->walls()[first_wall_ + t];
-      for (unsigned int k = 0; k < 3; ++k)
-      {
-        const std::size_t v  = triangle_[t][k];
-        w.vertex_velocity[k] = inv_dt * (target_[v] - wall_[v]);
-        w.vertex_impulse[k]  = {};
-      }
-    }
+      simulation->walls()[first_wall_ + t].vertex_impulse = {};
   }
 
   const ExchangeMonitors &Interface::end_interval(dem::Simulation *simulation, const double dt_fe)
   {
-    std::array<double, 2> shared{}; // DEM work, max mismatch
+    std::array<double, 2> shared{}; // DEM work, largest mismatch
     if (is_root_)
     {
       load_.assign(id_.size(), {});
@@ -293,12 +267,11 @@ namespace interlock::coupling
           load_[v] += (1. / dt_fe) * w.vertex_impulse[k];
           w.vertex_velocity[k] = {};
         }
-        // Exactly at the target: the sub-steps reach it only to round-off.
+        // Exactly where run_dem() put them: the sub-steps get there only to round-off.
         const std::array<std::size_t, 3> &v = triangle_[t];
-        w.set_vertices(reference_[v[0]] + target_[v[0]], reference_[v[1]] + target_[v[1]],
-                       reference_[v[2]] + target_[v[2]]);
+        w.set_vertices(reference_[v[0]] + wall_[v[0]], reference_[v[1]] + wall_[v[1]],
+                       reference_[v[2]] + wall_[v[2]]);
       }
-      wall_ = target_;
       shared = {{monitors_.dem_work, monitors_.max_wall_mismatch}};
     }
     broadcast(shared.data(), 2, mpi_communicator_);

@@ -40,8 +40,6 @@ namespace interlock::coupling
     double dem_work = 0.;
     /** E_int = fe_work − dem_work, J: energy the staggered exchange created (> 0) or lost. */
     double energy_error() const { return fe_work - dem_work; }
-    /** Largest vertex displacement increment of the FE over its last step, m. */
-    double max_vertex_increment = 0.;
     /** Largest distance between a wall vertex and its FE vertex at t^n, m (the prediction error). */
     double max_wall_mismatch = 0.;
   };
@@ -91,9 +89,9 @@ namespace interlock::coupling
     void initialise(const dem::Simulation *simulation);
 
     /**
-     * Before the DEM sub-steps of the interval [t^n, t^n + @p dt_fe]: set the walls' vertex
-     * velocities towards the predicted FE position at the interval's end (from the FE state
-     * read at construction or by fe_stepped()), reset the impulses.
+     * Before the DEM sub-steps of the interval [t^n, t^n + @p dt_fe]: take the walls' mismatch
+     * to the FE state read at construction or by fe_stepped() (run_dem() takes it up), reset
+     * the vertex responses and the impulses.
      */
     void begin_interval(dem::Simulation *simulation, double dt_fe);
 
@@ -109,7 +107,7 @@ namespace interlock::coupling
     void run_dem(dem::Simulation *simulation, unsigned int n_sub, double dt_fe);
 
     /**
-     * After the DEM sub-steps: put the walls exactly at their target, average the impulses
+     * After the DEM sub-steps: put the walls exactly where run_dem() moved them, average the impulses
      * over @p dt_fe and set them on the FE as its vertex loads for the step to come. Returns
      * the monitors.
      */
@@ -172,8 +170,8 @@ namespace interlock::coupling
     std::vector<dem::Vec3>                  reference_;
     // FE displacement, velocity and acceleration at t^n; displacement at t^{n-1}.
     std::vector<dem::Vec3>                  displacement_, previous_displacement_, velocity_, acceleration_;
-    // Where the walls' vertices are (as a displacement from reference_) and their target.
-    std::vector<dem::Vec3>                  wall_, target_;
+    // Where the walls' vertices are, as a displacement from reference_.
+    std::vector<dem::Vec3>                  wall_;
     std::vector<dem::Vec3>                  load_; // F̄ on the FE for its next (or last) step
     // Per vertex: FE nodal mass (0: fixed component), the start mismatch e = w − u, the
     // response δ, δ̇ to the force change, the grains' force now (assembled from the walls).

@@ -1047,10 +1047,10 @@ namespace interlock::dem
           }
         }
 
-      // Face points of the deformable triangles this sphere touches: one contact per point
+      // Contacts with deformable triangles this sphere has so far: one contact per face point
       // (a sphere over an edge or corner shared by several triangles touches the first).
-      std::array<Vec3, 8> face_points;
-      unsigned int        n_face_points = 0;
+      std::uint32_t face_contacts[8];
+      unsigned int  n_face_contacts = 0;
       for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
       {
         const Wall &wall     = walls_[wall_index_[k]];
@@ -1059,8 +1059,12 @@ namespace interlock::dem
         if (wall.deformable())
         {
           touching = wall.face_point(x[i], c);
-          for (unsigned int q = 0; touching && q < n_face_points; ++q)
-            touching = norm_square(c - face_points[q]) > 1e-18 * r[i] * r[i];
+          for (unsigned int q = 0; touching && q < n_face_contacts; ++q)
+          {
+            Vec3 earlier;
+            walls_[wall_index_[face_contacts[q]]].face_point(x[i], earlier);
+            touching = norm_square(c - earlier) > 1e-18 * r[i] * r[i];
+          }
         }
         else
           c = wall.closest_point(x[i]);
@@ -1079,8 +1083,8 @@ namespace interlock::dem
           wall_xi_[k]    = {};
           continue;
         }
-        if (wall.deformable() && n_face_points < face_points.size())
-          face_points[n_face_points++] = c;
+        if (wall.deformable() && n_face_contacts < 8)
+          face_contacts[n_face_contacts++] = k;
         const double d      = std::sqrt(d_sq);
         const Vec3   normal = (1. / d) * dx;
         const Vec3   point  = x[i] + (r[i] - 0.5 * (r[i] - d)) * normal;

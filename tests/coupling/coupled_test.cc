@@ -55,8 +55,6 @@ namespace
     p.monitor_interval    = 1;
     return p;
   }
-
-  double constrained_modulus(const double E, const double nu) { return E * (1. - nu) / ((1. + nu) * (1. - 2. * nu)); }
 } // namespace
 
 TEST(Coupled, ColumnTransfersTheLoadThroughTheDemZone)
@@ -88,7 +86,7 @@ TEST(Coupled, ColumnTransfersTheLoadThroughTheDemZone)
   // within 1 %. The mean over the floor with the nodal weights of a uniform pressure is
   // exact for any distribution of the same total (Betti), so the grain-scale pattern of the
   // contact forces does not enter.
-  const double closed = 10e3 * 0.2 / constrained_modulus(30e6, 0.3);
+  const double closed = 10e3 * 0.2 / p.solid.domain.layers[2].material.constrained_modulus();
   const double error  = std::abs(r.floor_settlement - closed) / closed;
   EXPECT_LT(error, 0.01);
   report("coupling.column: subgrade settlement %.5g mm vs q H / M = %.5g mm: %.2f %% (< 1 %%) -> %s\n",
