@@ -41,12 +41,38 @@ namespace interlock::dem
    * viscous dashpots with coefficient η = c √(m* k) (c = 2ζ from the restitution coefficient).
    * Units: N/m for stiffnesses. The seed study's Table 1 gives k_n, k_s, μ for capping and walls.
    */
-  struct LinearSpring
+  /**
+   * What the laws share besides their springs: Coulomb friction, the dashpots and two optional
+   * mechanisms whose neutral value (0) leaves the plain law (the model–data loop's candidates).
+   *
+   * - Stress-dependent friction (asperity damage): μ(F_n) = μ (F_n / F_ref)^(−β) above the
+   *   reference force F_ref, μ below it; β = `friction_decay`, F_ref = `reference_force` (N).
+   * - Rolling resistance type C (elastic–perfectly plastic spring, Ai, Chen, Rotter & Ooi 2011,
+   *   Powder Technol. 206:269–282): a moment on the relative rolling rotation with stiffness
+   *   k_r = 2.25 k_n μ_r² R*², capped at μ_r R* F_n; μ_r = `rolling_friction`. Sphere–sphere
+   *   contacts only; no rolling dashpot.
+   */
+  struct FrictionLaw
+  {
+    double friction         = 0.;
+    double damping          = 0.; ///< c, dimensionless (linear: 2ζ)
+    double rolling_friction = 0.; ///< μ_r, 0: no rolling resistance
+    double friction_decay   = 0.; ///< β, 0: constant friction
+    double reference_force  = 1.; ///< F_ref (N) of the friction decay
+
+    /** The friction coefficient at normal force @p normal_force (N). */
+    double friction_at(const double normal_force) const
+    {
+      if (friction_decay == 0. || normal_force <= reference_force)
+        return friction;
+      return friction * std::pow(normal_force / reference_force, -friction_decay);
+    }
+  };
+
+  struct LinearSpring : FrictionLaw
   {
     double normal_stiffness     = 0.;
     double tangential_stiffness = 0.;
-    double friction             = 0.;
-    double damping              = 0.; ///< c = 2ζ, dimensionless
 
     NormalResponse normal(const double overlap, const double /*effective_radius*/) const
     {
@@ -65,12 +91,10 @@ namespace interlock::dem
    * Tsuji-type damping with coefficient c (see hertz_damping_coefficient()).
    * E* = 1/((1−ν₁²)/E₁ + (1−ν₂²)/E₂), G* = 1/(2(2−ν₁)(1+ν₁)/E₁ + 2(2−ν₂)(1+ν₂)/E₂) in Pa.
    */
-  struct HertzMindlin
+  struct HertzMindlin : FrictionLaw
   {
     double effective_young = 0.;
     double effective_shear = 0.;
-    double friction        = 0.;
-    double damping         = 0.; ///< c, dimensionless
 
     NormalResponse normal(const double overlap, const double effective_radius) const
     {
@@ -115,7 +139,8 @@ namespace interlock::dem
    */
   struct ContactMemory
   {
-    Vec3 dashpot_force; ///< on A, previous step (N); only kept when the law is damped
+    Vec3 dashpot_force;  ///< on A, previous step (N); only kept when the law is damped
+    Vec3 rolling_moment; ///< on A (N m), the rolling spring; only kept with rolling resistance
   };
 
   /**
@@ -167,7 +192,7 @@ namespace interlock::dem
     if (damped)
       tangential_dashpot = eta_t * v_t;
 
-    const double limit    = law.friction * std::max(normal_force, 0.);
+    const double limit    = law.friction_at(std::max(normal_force, 0.)) * std::max(normal_force, 0.);
     const Vec3   trial    = spring_force + tangential_dashpot;
     const double trial_sq = norm_square(trial);
     if (trial_sq > limit * limit)
@@ -193,6 +218,55 @@ namespace interlock::dem
 
     const Vec3 tangential_force = spring_force + tangential_dashpot;
     return tangential_force - normal_force * normal;
+  }
+
+  /**
+   * The rolling-resistance moment on A of a contact (type C, see FrictionLaw), updated in
+   * @p memory: the spring is rotated rigidly onto the current tangent plane, loaded by the
+   * relative rolling rotation (ω_A − ω_B)_t Δt and capped at μ_r R* F_n; the work of the capped
+   * moment less the change of the spring energy is booked as friction. B receives −M.
+   *
+   * @param omega_relative ω_A − ω_B (rad/s)
+   */
+  template <typename Law>
+  inline Vec3 rolling_moment(const Law &law, const Vec3 &normal, const double overlap, const double r_eff,
+                             const Vec3 &omega_relative, const double dt, ContactMemory &memory,
+                             ContactDissipation &dissipation)
+  {
+    const NormalResponse response = law.normal(overlap, r_eff);
+    const double         mu_r     = law.rolling_friction;
+    const double         k_r      = 2.25 * response.tangent_stiffness * mu_r * mu_r * r_eff * r_eff;
+    const Vec3           w_r      = omega_relative - dot(omega_relative, normal) * normal;
+    Vec3                &m        = memory.rolling_moment;
+    const double         m_old_sq = norm_square(m);
+    if (m_old_sq > 0.)
+    {
+      m -= dot(m, normal) * normal;
+      const double m_new_sq = norm_square(m);
+      if (m_new_sq > 0.)
+        m *= std::sqrt(m_old_sq / m_new_sq);
+    }
+    const Vec3 m_before = m;
+    m -= (k_r * dt) * w_r;
+    const double limit = mu_r * r_eff * std::max(response.force, 0.);
+    const double m_sq  = norm_square(m);
+    if (m_sq > limit * limit)
+    {
+      m = (limit / std::sqrt(m_sq)) * m;
+      dissipation.friction += -0.5 * dot(m_before + m, w_r) * dt - 0.5 * (norm_square(m) - m_old_sq) / k_r;
+    }
+    return m;
+  }
+
+  /** Elastic energy of a rolling spring carrying moment @p moment (J). */
+  template <typename Law>
+  inline double rolling_energy(const Law &law, const Vec3 &moment, const double overlap, const double r_eff)
+  {
+    if (law.rolling_friction <= 0.)
+      return 0.;
+    const double k_r = 2.25 * law.normal(overlap, r_eff).tangent_stiffness * law.rolling_friction *
+                       law.rolling_friction * r_eff * r_eff;
+    return 0.5 * norm_square(moment) / k_r;
   }
 
   /**

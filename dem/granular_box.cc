@@ -120,6 +120,11 @@ namespace interlock::dem
 
   ContactModel make_contact_model(const ContactParameters &c)
   {
+    const auto extend = [&c](FrictionLaw &law) {
+      law.rolling_friction = c.rolling_friction;
+      law.friction_decay   = c.friction_decay;
+      law.reference_force  = c.reference_force;
+    };
     if (c.law == "linear")
     {
       auto spring = [](const ContactParameters::Pair &p) {
@@ -130,11 +135,15 @@ namespace interlock::dem
         s.damping              = 2. * linear_damping_ratio(p.restitution);
         return s;
       };
-      return ContactModel::linear(spring(c.sphere), spring(c.wall));
+      ContactModel m = ContactModel::linear(spring(c.sphere), spring(c.wall));
+      extend(m.linear_sphere[0]);
+      return m;
     }
-    return ContactModel::hertz_mindlin({c.sphere.young, c.sphere.poisson}, {c.wall.young, c.wall.poisson},
-                                       c.sphere.friction, c.wall.friction, c.sphere.restitution,
-                                       c.wall.restitution);
+    ContactModel m = ContactModel::hertz_mindlin({c.sphere.young, c.sphere.poisson}, {c.wall.young, c.wall.poisson},
+                                                 c.sphere.friction, c.wall.friction, c.sphere.restitution,
+                                                 c.wall.restitution);
+    extend(m.hertz_sphere[0]);
+    return m;
   }
 
   std::unique_ptr<Simulation> build_granular_box(const GranularBoxParameters &prm,

@@ -138,6 +138,14 @@ namespace interlock::dem
                       "reduced by alpha |F| against the velocity. 0.7 is usual for quasi-static "
                       "settling; 0 for dynamics.");
     declare_pair(prm, "sphere-sphere");
+    prm.declare_entry("Rolling friction", "0", Double(),
+                      "Rolling resistance type C (Ai et al. 2011) of sphere-sphere contacts: mu_r "
+                      "(>= 0, 0: none). Moment limit mu_r R* F_n, rolling stiffness 2.25 k_n mu_r^2 R*^2.");
+    prm.declare_entry("Friction decay exponent", "0", Double(),
+                      "Stress-dependent friction of sphere-sphere contacts (asperity damage): beta in "
+                      "mu(F_n) = mu (F_n / F_ref)^(-beta) above the reference force (>= 0, 0: constant mu).");
+    prm.declare_entry("Friction reference force", "1", Double(),
+                      "F_ref (N, > 0) of the friction decay: below it the friction is mu.");
     prm.enter_subsection("Walls");
     declare_pair(prm, "sphere-wall");
     prm.leave_subsection();
@@ -154,6 +162,17 @@ namespace interlock::dem
                                    " is invalid: alpha must lie in [0, 1)."));
     const bool linear = (law == "linear");
     parse_pair(prm, sphere, "Contact", linear, false);
+    rolling_friction = prm.get_double("Rolling friction");
+    friction_decay   = prm.get_double("Friction decay exponent");
+    reference_force  = prm.get_double("Friction reference force");
+    AssertThrow(rolling_friction >= 0., dealii::ExcMessage("Contact/Rolling friction = " + prm.get("Rolling friction") +
+                                                           " is invalid: mu_r must be >= 0 (0: no rolling resistance)."));
+    AssertThrow(friction_decay >= 0.,
+                dealii::ExcMessage("Contact/Friction decay exponent = " + prm.get("Friction decay exponent") +
+                                   " is invalid: beta must be >= 0 (0: constant friction)."));
+    AssertThrow(reference_force > 0.,
+                dealii::ExcMessage("Contact/Friction reference force = " + prm.get("Friction reference force") +
+                                   " is invalid: F_ref must be > 0 N."));
     prm.enter_subsection("Walls");
     parse_pair(prm, wall, "Contact/Walls", linear, true);
     prm.leave_subsection();

@@ -42,7 +42,10 @@ namespace interlock::dem
       double friction             = 0.;
       double restitution          = 1.;
     } sphere, wall;
-    double local_damping = 0.;
+    double local_damping    = 0.;
+    double rolling_friction = 0.; ///< μ_r of sphere–sphere contacts (FrictionLaw)
+    double friction_decay   = 0.; ///< β of sphere–sphere contacts
+    double reference_force  = 1.; ///< F_ref (N)
 
     static void declare(dealii::ParameterHandler &prm);
     void        parse(dealii::ParameterHandler &prm);

@@ -831,7 +831,7 @@ namespace interlock::dem
         {
           pair_xi_[p]     = -c2->xi;
           pair_force_[p]  = {-c2->force.force, c2->force.n_cross_f};
-          pair_memory_[p] = {-c2->memory.dashpot_force};
+          pair_memory_[p] = {-c2->memory.dashpot_force, -c2->memory.rolling_moment};
           pair_active_[p] = 1;
         }
       }
@@ -981,9 +981,11 @@ namespace interlock::dem
         const Vec3   normal    = (1. / d) * dx;
         const Vec3   v_c       = v[j] - v[i] - cross(ri * omega[i] + r[j] * omega[j], normal);
         ContactDissipation diss;
-        const Vec3 f  = contact_force(sphere_laws[mat[i] * n_mat + mat[j]], normal, cut - d,
-                                     ri * r[j] / cut, inv_m[i] + inv_m[j], v_c, dt, pair_xi[p],
-                                     pair_memory[p], diss);
+        const Law &law = sphere_laws[mat[i] * n_mat + mat[j]];
+        const Vec3 f   = contact_force(law, normal, cut - d, ri * r[j] / cut, inv_m[i] + inv_m[j], v_c, dt,
+                                       pair_xi[p], pair_memory[p], diss);
+        if (law.rolling_friction > 0.) // the moment stays in the pair's memory for pass 2
+          rolling_moment(law, normal, cut - d, ri * r[j] / cut, omega[i] - omega[j], dt, pair_memory[p], diss);
         pair_force[p]  = {f, cross(normal, f)};
         pair_active[p] = 1;
         friction += diss.friction;
@@ -1006,6 +1008,8 @@ namespace interlock::dem
     // rows again costs less than storing and reloading per-sphere sums (48 bytes each way).
     const Vec3  *gravity_of   = gravity_of_material_.data();
     const double alpha        = settings_.local_damping;
+    const bool   has_rolling  = std::any_of(sphere_laws.begin(), sphere_laws.end(),
+                                            [](const Law &law) { return law.rolling_friction > 0.; });
     long         bad          = -1;
     double       max_speed_sq = 0.;
 #pragma omp parallel for schedule(static) reduction(+ : friction, viscous, local) \
@@ -1031,6 +1035,15 @@ namespace interlock::dem
         nf += pair_force[p].n_cross_f;
       }
       Vec3 t = r[i] * nf;
+      if (has_rolling) // rolling moments: +M on the owner, −M on the partner
+      {
+        for (std::uint32_t p = pair_offset[i]; p < pair_offset[i + 1]; ++p)
+          if (pair_active[p])
+            t += pair_memory[p].rolling_moment;
+        for (std::uint32_t k = partner_offset[i]; k < partner_offset[i + 1]; ++k)
+          if (pair_active[partner_pair[k]])
+            t -= pair_memory[partner_pair[k]].rolling_moment;
+      }
       if (has_bonds)
         for (std::uint32_t e = bond_offset[i]; e < bond_offset[i + 1]; ++e)
         {
@@ -1334,7 +1347,8 @@ namespace interlock::dem
                                     wall_laws[spheres_.material[i]] :
                                     sphere_laws[spheres_.material[i] * n_mat + spheres_.material[c.other]];
       e += law.normal_energy(c.overlap, r_eff) +
-           0.5 * law.normal(c.overlap, r_eff).tangential_stiffness * norm_square(c.tangential_displacement);
+           0.5 * law.normal(c.overlap, r_eff).tangential_stiffness * norm_square(c.tangential_displacement) +
+           rolling_energy(law, c.rolling_moment, c.overlap, r_eff);
     }
     return e;
   }
@@ -1392,7 +1406,7 @@ namespace interlock::dem
         continue;
       const Vec3 n = (1. / d) * dx;
       out.push_back({i, j, false, n, x[i] + (r[i] - 0.5 * overlap) * n, pair_force_[p].force, overlap,
-                     pair_xi_[p]});
+                     pair_xi_[p], pair_memory_[p].rolling_moment});
     }
     for (std::size_t i = 0; i + 1 < wall_offset_.size(); ++i)
       for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
@@ -1412,7 +1426,7 @@ namespace interlock::dem
         if (overlap <= 0. || d == 0.)
           continue;
         out.push_back({static_cast<std::uint32_t>(i), wall_index_[k], true, (1. / d) * (c - x[i]),
-                       wall_point_[k], -wall_force_[k], overlap, wall_xi_[k]});
+                       wall_point_[k], -wall_force_[k], overlap, wall_xi_[k], {}});
       }
     return out;
   }

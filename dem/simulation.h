@@ -109,6 +109,7 @@ namespace interlock::dem
     Vec3          force_on_a;   ///< N
     double        overlap;      ///< m
     Vec3          tangential_displacement; ///< spring history ξ (m), B relative to A
+    Vec3          rolling_moment;          ///< rolling-resistance moment on A (N m); 0 at walls
   };
 
   /**
