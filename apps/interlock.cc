@@ -3,6 +3,7 @@
 
 #include <coupling/coupled_scenario.h>
 #include <coupling/coupling_info.h>
+#include <dem/diagnose.h>
 #include <dem/direct_shear.h>
 #include <dem/format.h>
 #include <dem/geogrid_tensile.h>
@@ -18,11 +19,15 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace
 {
   const char *usage = "Usage: interlock FILE.prm           run the scenario in FILE.prm\n"
                       "       interlock --check FILE.prm   validate FILE.prm without running\n"
+                      "       interlock diagnose DATA_SET MODEL.prm [--output DIR]\n"
+                      "                                    the model-data loop: compare the direct shear model\n"
+                      "                                    with measured data, name the missing mechanism\n"
                       "       interlock --print-parameters print every entry with default and documentation\n"
                       "       interlock --version          versions of Interlock and its libraries\n";
 
@@ -51,7 +56,11 @@ namespace
     interlock::dem::DirectShearParameters::declare(prm);
     interlock::fem::TrackFoundationParameters::declare(prm);
     interlock::coupling::CoupledParameters::declare(prm);
+    interlock::dem::DiagnoseParameters::declare(prm);
   }
+
+  /** `interlock diagnose DATA_SET MODEL.prm [--output DIR]`: the model–data loop. */
+  int run_diagnose(dealii::ParameterHandler &prm, const std::vector<std::string> &args);
 
 
   /** Parse @p file; throws std::runtime_error with a message that names the file and line. */
@@ -96,6 +105,9 @@ int main(int argc, char **argv)
       prm.print_parameters(std::cout, dealii::ParameterHandler::PRM);
       return 0;
     }
+
+    if (first == "diagnose")
+      return run_diagnose(prm, std::vector<std::string>(argv + 2, argv + argc));
 
     const bool        check_only = (first == "--check");
     const std::string file       = check_only ? (argc > 2 ? argv[2] : "") : first;
@@ -221,3 +233,50 @@ int main(int argc, char **argv)
   }
   return 0;
 }
+
+namespace
+{
+  int run_diagnose(dealii::ParameterHandler &prm, const std::vector<std::string> &args)
+  {
+    namespace fs = std::filesystem;
+    std::vector<std::string> positional;
+    std::string              output;
+    for (std::size_t k = 0; k < args.size(); ++k)
+      if (args[k] == "--output" && k + 1 < args.size())
+        output = args[++k];
+      else if (!args[k].empty() && args[k][0] == '-')
+        throw std::runtime_error("interlock diagnose: unknown option '" + args[k] + "'.\n" + usage);
+      else
+        positional.push_back(args[k]);
+    if (positional.size() != 2)
+      throw std::runtime_error(std::string("interlock diagnose needs a data set folder and a model file.\n") + usage);
+    const std::string data_dir = positional[0], model_file = positional[1];
+    AssertThrow(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) == 1,
+                dealii::ExcMessage("interlock diagnose runs on one MPI rank (it runs simulations on threads: "
+                                   "Diagnose/Parallel runs); start it without mpirun."));
+    parse(prm, model_file);
+    AssertThrow(prm.get("Scenario") == "direct shear",
+                dealii::ExcMessage("Model file '" + model_file + "': Scenario = " + prm.get("Scenario") +
+                                   ", but the loop runs the direct shear model: set Scenario = direct shear "
+                                   "(examples/diagnose/model.prm is one)."));
+    const interlock::dem::MeasuredDataSet data = interlock::dem::read_measured_data(data_dir);
+    if (output.empty())
+      output = (fs::path("output") / ("diagnose_" + data.name)).string();
+    std::cout << "interlock diagnose: " << data.tests.size() << " test(s) of '" << data.name << "', model "
+              << model_file << ", output " << output << '\n';
+    const interlock::dem::DiagnoseReport report =
+      interlock::dem::diagnose(data, prm, fs::path(model_file).parent_path().string(), output, std::cout);
+    const fs::path script = fs::path(INTERLOCK_SOURCE_DIR) / "examples" / "diagnose" / "plot_diagnose.py";
+    if (fs::exists("/usr/bin/python3") && fs::exists(script) &&
+        std::system(("/usr/bin/python3 -c 'import matplotlib' 2> /dev/null && /usr/bin/python3 '" + script.string() +
+                     "' '" + output + "' > /dev/null").c_str()) == 0)
+      std::cout << "interlock diagnose: plots overlay.png and candidates.png written\n";
+    else
+      std::cout << "interlock diagnose: no plots (needs /usr/bin/python3 with matplotlib: " << script.string() << ")\n";
+    std::cout << "\n" << (report.named >= 0 ? "named cause: " + report.candidates[report.named].mechanism.name :
+                          report.significant ? std::string("a real discrepancy, no candidate explains it") :
+                                               std::string("no significant discrepancy"))
+              << "  (" << report.report_file << ")\n";
+    return 0;
+  }
+} // namespace

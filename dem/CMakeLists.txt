@@ -23,6 +23,8 @@ add_library(interlock_dem STATIC
   direct_shear.cc
   specimen.cc
   specimen_scenario.cc
+  measured_data.cc
+  diagnose.cc
   wall.cc
 )
 target_include_directories(interlock_dem PUBLIC ${PROJECT_SOURCE_DIR})

@@ -20,7 +20,7 @@ namespace interlock::dem
 
   namespace
   {
-    constexpr int format_version = 2; // 2: bonds
+    constexpr int format_version = 3; // 2: bonds; 3: rolling moments in the contact memory
 
     template <typename T>
     hid_t h5_type()
@@ -38,12 +38,19 @@ namespace interlock::dem
       }
     }
 
+    /**
+     * Debian's HDF5 is built without its thread-safety option: one file at a time in the
+     * process (the model–data loop runs simulations on threads, each loading a specimen).
+     */
+    std::mutex hdf5_mutex;
+
     /** An open HDF5 file with typed 2-D datasets (rows × columns) and scalar attributes. */
     class StateFile
     {
     public:
       StateFile(const std::string &path, const bool write)
-        : path_(path)
+        : lock_(hdf5_mutex)
+        , path_(path)
       {
         H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // errors are reported by us, with the file
         id_ = write ? H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT) :
@@ -178,6 +185,7 @@ namespace interlock::dem
       const std::string &path() const { return path_; }
 
     private:
+      std::lock_guard<std::mutex> lock_; ///< held while the file is open (first member: released last)
       std::string path_;
       hid_t       id_ = -1;
     };
@@ -337,6 +345,8 @@ namespace interlock::dem
     f.write("attached/sphere", attached_sphere);
     f.write("attached/wall", attached_wall);
   }
+
+  int Simulation::saved_state_version() { return format_version; }
 
   void Simulation::load_state(const std::string &path)
   {

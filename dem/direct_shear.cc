@@ -214,9 +214,16 @@ namespace interlock::dem
     ContactModel shear_contact_model(const ContactParameters &contact, const DirectShearParameters &sp)
     {
       ContactModel m = make_contact_model(contact);
-      AssertThrow(m.kind == ContactLawKind::linear,
-                  ExcMessage("The direct shear scenario needs Contact/Law = linear (the grain-geogrid "
-                             "contacts are linear springs: Direct shear/Geogrid normal stiffness)."));
+      if (m.kind == ContactLawKind::hertz_mindlin)
+      {
+        // Unreinforced tests only (run_direct_shear_test() refuses a geogrid): material 1 is
+        // never used, its entries copy the grains'.
+        m.n_materials  = 2;
+        m.hertz_sphere = {m.hertz_sphere[0], m.hertz_sphere[0], m.hertz_sphere[0], m.hertz_sphere[0]};
+        m.hertz_wall   = {m.hertz_wall[0], m.hertz_wall[0]};
+        m.elastic      = {m.elastic[0], m.elastic[0]};
+        return m;
+      }
       const LinearSpring cap = m.linear_sphere[0], wall = m.linear_wall[0];
       LinearSpring       geo;
       geo.normal_stiffness     = sp.geogrid_normal_stiffness;
@@ -446,6 +453,7 @@ namespace interlock::dem
         if (sim.clumps().position[k].z > g.shear_plane_z())
           weight += sim.clumps().mass[k];
       r.sigma_plane  = r.sigma_platen + weight * norm(sim.settings().gravity) / A;
+      r.sigma_bottom = readings.sigma_bottom;
       r.coordination = grain_coordination(sim);
       const Box everything{g.origin - Vec3{g.ledge + 1., 1., 1.}, g.origin + Vec3{g.length + g.ledge + 1., g.width + 1., g.height + g.clearance + 1.}};
       r.fabric = fabric_tensor(sim, everything);
@@ -609,6 +617,10 @@ namespace interlock::dem
                 ExcMessage("Direct shear/Specimen file '" + specimen_file + "' does not exist. Prepare one with "
                            "the specimen scenario, or leave the entry empty."));
 
+    AssertThrow(prm.contact.law == "linear" || test.geogrid == "none",
+                ExcMessage("Direct shear " + test.label() + ": Contact/Law = hertz mindlin works for unreinforced "
+                           "tests only (the grain-geogrid contacts are linear springs: Direct shear/Geogrid normal "
+                           "stiffness). Use Contact/Law = linear with a geogrid."));
     ShearTestResult res;
     res.test = test;
 
@@ -674,6 +686,7 @@ namespace interlock::dem
       servo.gain_factor   = sp.servo_gain;
       servo.max_speed     = sp.servo_max_speed;
       servo.integral_time = sp.servo_integral_time;
+
       sim.set_servo(servo);
       const std::uint64_t block   = std::max<std::uint64_t>(50, static_cast<std::uint64_t>(2e-3 / dt));
       int                 settled = 0;
@@ -806,6 +819,30 @@ namespace interlock::dem
     return out;
   }
 
+  std::string prepare_shear_specimen(const DirectShearScenarioParameters &prm, const std::string &config,
+                                     const std::string &directory, const std::string &input_directory,
+                                     const std::string &used_parameters, std::ostream &log)
+  {
+    SpecimenScenarioParameters sp;
+    sp.simulation                  = prm.simulation;
+    sp.simulation.output_directory = directory;
+    sp.contact                     = prm.contact;
+    sp.specimen                    = prm.specimen;
+    const ShearBoxGeometry &g      = prm.shear.box;
+    sp.specimen.box                = {g.origin, g.origin + Vec3{g.length, g.width, g.height}};
+    GeogridSheet sheet;
+    if (config != "none")
+    {
+      GeogridInputParameters choice = prm.geogrid;
+      choice.preset                 = config;
+      sheet                         = geogrid_sheet_in_box(choice.geometry(), prm.shear, config);
+    }
+    log << "direct shear: preparing the " << configuration_name(config) << " specimen in the shear box's footprint"
+        << (config == "none" ? "" : ", the geogrid in place") << '\n';
+    run_specimen_scenario(sp, input_directory, used_parameters, log, sheet.centre, sheet.radius);
+    return (fs::path(directory) / "specimen.h5").string();
+  }
+
   std::vector<ShearTestResult> run_direct_shear_scenario(const DirectShearScenarioParameters &prm,
                                                          const std::string &input_directory,
                                                          const std::string &used_parameters, std::ostream &log)
@@ -839,23 +876,8 @@ namespace interlock::dem
           specimen_of[config] = specimen;
           continue;
         }
-        SpecimenScenarioParameters sp;
-        sp.simulation                  = prm.simulation;
-        sp.simulation.output_directory = (fs::path(dir) / ("specimen_" + configuration_name(config))).string();
-        sp.contact                = prm.contact;
-        sp.specimen               = prm.specimen;
-        const ShearBoxGeometry &g = prm.shear.box;
-        sp.specimen.box           = {g.origin, g.origin + Vec3{g.length, g.width, g.height}};
-        GeogridSheet sheet;
-        if (config != "none")
-        {
-          GeogridInputParameters choice = prm.geogrid;
-          choice.preset                 = config;
-          sheet                         = geogrid_sheet_in_box(choice.geometry(), prm.shear, config);
-        }
-        log << "direct shear: preparing the " << configuration_name(config) << " specimen in the shear box's footprint" << (config == "none" ? "" : ", the geogrid in place") << '\n';
-        run_specimen_scenario(sp, input_directory, used_parameters, log, sheet.centre, sheet.radius);
-        specimen_of[config] = (fs::path(sp.simulation.output_directory) / "specimen.h5").string();
+        specimen_of[config] = prepare_shear_specimen(prm, config, (fs::path(dir) / ("specimen_" + configuration_name(config))).string(),
+                                                     input_directory, used_parameters, log);
       }
 
       std::vector<ShearTestResult> all;

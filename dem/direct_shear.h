@@ -83,6 +83,7 @@ namespace interlock::dem
     double tau_upper = 0., tau_lower = 0.; ///< Pa, −F_x(upper half) / A and F_x(lower half) / A
     double sigma_platen = 0.;       ///< Pa, measured on the platen
     double sigma_plane = 0.;        ///< Pa, platen + weight of the grains above the plane, / A
+    double sigma_bottom = 0.;       ///< Pa, measured on the bottom of the box (mean over the interval)
     double normal_strain = 0.;      ///< Δz / H, dilation positive
     double coordination = 0.;       ///< grain–grain contacts per grain
     Tensor3 fabric{};               ///< all sphere contacts in the box
@@ -152,6 +153,16 @@ namespace interlock::dem
   };
   ShearTestComparison compare_to_unreinforced(const ShearTestResult &test, const ShearTestResult *unreinforced,
                                               double shear_plane_z);
+
+  /**
+   * Prepare the specimen of @p configuration ("none" or a geogrid, placed at the shear plane
+   * while the grains are deposited) in the shear box's footprint, with subsection Specimen of
+   * @p parameters, into @p directory (the specimen scenario's files). Returns the path of
+   * its specimen.h5.
+   */
+  std::string prepare_shear_specimen(const DirectShearScenarioParameters &parameters, const std::string &configuration,
+                                     const std::string &directory, const std::string &input_directory,
+                                     const std::string &used_parameters, std::ostream &log);
 
   /**
    * The direct shear scenario: one specimen (Direct shear/Specimen file, or prepared from

@@ -381,9 +381,6 @@ namespace interlock::dem
       s.area = walls_[s.wall].area();
     AssertThrow(s.integral_time >= 0. && std::isfinite(s.integral_time),
                 ExcMessage("The servo integral time of wall '" + walls_[s.wall].name + "' must be >= 0 s."));
-    AssertThrow(contacts_.kind == ContactLawKind::linear || s.wall_stiffness > 0.,
-                ExcMessage("A servo with the Hertz-Mindlin law needs WallServo::wall_stiffness (N/m), an "
-                           "estimate of the sphere-wall contact stiffness."));
     clear_servo(s.wall);
     servos_.push_back(s);
   }
@@ -423,13 +420,21 @@ namespace interlock::dem
             response[wall_index_[k]] += law.normal_stiffness * dt + law.damping * std::sqrt(m * law.normal_stiffness);
           }
           else
-            response[wall_index_[k]] -= 1.; // counted; scaled by the servo's stiffness below
+          {
+            // Hertz: the tangent stiffness at the contact's force, k = (6 F E*² R)^(1/3)
+            // (from F = (4/3) E* √R δ^(3/2), k = 2 E* √(R δ)), with its dashpot.
+            const HertzMindlin &law = contacts_.hertz_wall[spheres_.material[i]];
+            const double m  = spheres_.inv_mass[i] > 0. ? 1. / spheres_.inv_mass[i] : 0.;
+            const double kn = std::cbrt(6. * norm(wall_force_[k]) * law.effective_young * law.effective_young *
+                                        spheres_.radius[i]);
+            response[wall_index_[k]] += kn * dt + law.damping * std::sqrt(m * kn);
+          }
         }
     for (WallServo &s : servos_)
     {
       Wall        &w     = walls_[s.wall];
       const double sigma = dot(w.force, s.axis) / s.area;
-      const double r     = response[s.wall] >= 0. ? response[s.wall] : -response[s.wall] * s.wall_stiffness * dt;
+      const double r     = response[s.wall];
       double speed = s.max_speed * (sigma > s.target_stress ? 1. : -1.); // no contact: approach
       if (r > 0.)
       {

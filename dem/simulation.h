@@ -93,7 +93,6 @@ namespace interlock::dem
     double        area          = 0.; ///< m²; 0: the wall's area
     double        gain_factor   = 0.5; ///< α
     double        max_speed     = 0.1; ///< m/s
-    double        wall_stiffness = 0.; ///< k_n (N/m) for Hertz–Mindlin (linear: the law's, with dashpots)
     double        integral_time  = 0.; ///< T_i (s); 0: proportional only (the PFC servo)
     double        integral       = 0.; ///< state of the integral term (Pa), kept by the Simulation
   };
@@ -255,6 +254,9 @@ namespace interlock::dem
      * naming the file and the missing or malformed dataset.
      */
     void load_state(const std::string &path);
+
+    /** The format version save_state() writes and load_state() reads (bumped on layout changes). */
+    static int saved_state_version();
 
     /** Bytes held by sphere arrays and contact lists. */
     std::size_t memory_consumption() const;

@@ -8,3 +8,4 @@ add_test(NAME app.geogrid_tensile COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/geogrid_te
 set_tests_properties(app.geogrid_tensile PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
 add_test(NAME app.direct_shear COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/direct_shear_runs.sh $<TARGET_FILE:interlock> ${PROJECT_SOURCE_DIR})
 set_tests_properties(app.direct_shear PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 1800)
+add_test(NAME app.diagnose_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/diagnose_bad_input.sh $<TARGET_FILE:interlock> ${PROJECT_SOURCE_DIR})
