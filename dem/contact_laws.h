@@ -144,6 +144,24 @@ namespace interlock::dem
   };
 
   /**
+   * Rotate a contact spring @p v (tangential displacement or rolling moment) rigidly onto the
+   * plane normal to @p normal, keeping its magnitude (the rotation stores or releases no
+   * energy). Returns |v|² before the rotation.
+   */
+  inline double rotate_onto_plane(Vec3 &v, const Vec3 &normal)
+  {
+    const double old_sq = norm_square(v);
+    if (old_sq > 0.)
+    {
+      v -= dot(v, normal) * normal;
+      const double new_sq = norm_square(v);
+      if (new_sq > 0.)
+        v *= std::sqrt(old_sq / new_sq);
+    }
+    return old_sq;
+  }
+
+  /**
    * The contact kernel shared by all laws and by sphere–sphere and sphere–wall contacts.
    *
    * @param normal        unit normal from body A to body B
@@ -175,14 +193,7 @@ namespace interlock::dem
     // plane (magnitude kept, so the rotation stores or releases no energy).
     const Vec3   v_t = v_contact + approach_rate * normal;
     Vec3        &xi  = tangential_displacement;
-    const double xi_old_sq = norm_square(xi);
-    if (xi_old_sq > 0.)
-    {
-      xi -= dot(xi, normal) * normal;
-      const double xi_new_sq = norm_square(xi);
-      if (xi_new_sq > 0.)
-        xi *= std::sqrt(xi_old_sq / xi_new_sq);
-    }
+    const double xi_old_sq = rotate_onto_plane(xi, normal);
     xi += dt * v_t;
 
     const double kt    = response.tangential_stiffness;
@@ -238,15 +249,8 @@ namespace interlock::dem
     const double         k_r      = 2.25 * response.tangent_stiffness * mu_r * mu_r * r_eff * r_eff;
     const Vec3           w_r      = omega_relative - dot(omega_relative, normal) * normal;
     Vec3                &m        = memory.rolling_moment;
-    const double         m_old_sq = norm_square(m);
-    if (m_old_sq > 0.)
-    {
-      m -= dot(m, normal) * normal;
-      const double m_new_sq = norm_square(m);
-      if (m_new_sq > 0.)
-        m *= std::sqrt(m_old_sq / m_new_sq);
-    }
-    const Vec3 m_before = m;
+    const double         m_old_sq = rotate_onto_plane(m, normal);
+    const Vec3           m_before = m;
     m -= (k_r * dt) * w_r;
     const double limit = mu_r * r_eff * std::max(response.force, 0.);
     const double m_sq  = norm_square(m);

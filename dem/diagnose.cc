@@ -212,7 +212,7 @@ namespace interlock::dem
       /** Run @p jobs (cached results are taken from the cache); throws the first failure. */
       void run(std::vector<Job> &jobs, const std::string &stage)
       {
-        std::vector<std::size_t> todo;
+        std::vector<std::size_t> pending;
         std::vector<std::pair<std::size_t, std::size_t>> copies; // (job, the job it repeats)
         {
           std::lock_guard<std::mutex>        lock(cache_mutex);
@@ -227,7 +227,7 @@ namespace interlock::dem
             else
             {
               first[jobs[k].key] = k;
-              todo.push_back(k);
+              pending.push_back(k);
             }
           }
         }
@@ -235,7 +235,7 @@ namespace interlock::dem
           for (const auto &[k, of] : copies)
             jobs[k].curve = jobs[of].curve;
         };
-        if (todo.empty())
+        if (pending.empty())
           return copy_repeats();
         const auto            start = std::chrono::steady_clock::now();
         std::atomic<std::size_t> next{0};
@@ -243,9 +243,9 @@ namespace interlock::dem
         std::mutex            log_mutex;
         auto                  work = [&]() {
           omp_set_num_threads(parallel_ > 1 ? 1 : omp_get_max_threads());
-          for (std::size_t n; (n = next++) < todo.size();)
+          for (std::size_t n; (n = next++) < pending.size();)
           {
-            Job               &job = jobs[todo[n]];
+            Job               &job = jobs[pending[n]];
             std::ostringstream quiet;
             try
             {
@@ -266,19 +266,19 @@ namespace interlock::dem
             ++done;
             const double elapsed =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            log_ << "diagnose: " << stage << ": " << done << "/" << todo.size() << " runs, elapsed "
-                 << fmt(elapsed, "%.0f") << " s, ETA " << fmt(elapsed / done * (todo.size() - done), "%.0f")
+            log_ << "diagnose: " << stage << ": " << done << "/" << pending.size() << " runs, elapsed "
+                 << fmt(elapsed, "%.0f") << " s, ETA " << fmt(elapsed / done * (pending.size() - done), "%.0f")
                  << " s" << std::endl;
           }
         };
         std::vector<std::thread> threads;
-        for (unsigned int t = 1; t < std::min<std::size_t>(parallel_, todo.size()); ++t)
+        for (unsigned int t = 1; t < std::min<std::size_t>(parallel_, pending.size()); ++t)
           threads.emplace_back(work);
         work();
         for (std::thread &t : threads)
           t.join();
-        simulations_ += todo.size();
-        for (const std::size_t k : todo)
+        simulations_ += pending.size();
+        for (const std::size_t k : pending)
           AssertThrow(jobs[k].error.empty(),
                       ExcMessage("diagnose: " + stage + ", " + (jobs[k].prepare ? "preparing " + jobs[k].specimen :
                                  jobs[k].test.label()) + ": " + jobs[k].error));
@@ -933,14 +933,14 @@ namespace interlock::dem
       std::map<double, double>  J; // value -> mean squared calibration error
       std::map<double, Runs>    fit_runs;
       auto evaluate = [&](std::vector<double> values) {
-        std::vector<double> todo;
+        std::vector<double> pending;
         for (double v : values)
         {
           v = std::clamp(v, c.lower, c.upper);
-          if (!J.count(v) && std::find(todo.begin(), todo.end(), v) == todo.end())
-            todo.push_back(v);
+          if (!J.count(v) && std::find(pending.begin(), pending.end(), v) == pending.end())
+            pending.push_back(v);
         }
-        for (const double v : todo)
+        for (const double v : pending)
         {
           const auto runs = run_variant(settings_of(m, v), calibration, seeds,
                                         "fitting " + m.name + " (" + m.symbol + " = " + fmt(v) + ")");

@@ -96,26 +96,6 @@ TEST(Energy, UndampedDriftBelow1e4)
   EXPECT_LT(drift, 1e-4);
 }
 
-namespace
-{
-  GranularBoxParameters pour_parameters()
-  {
-    GranularBoxParameters p;
-    p.simulation.time_step         = 1e-6;
-    p.simulation.gravity           = {0., 0., -9.81};
-    p.contact.law                  = "linear";
-    p.contact.sphere               = {4.82e5, 2.41e5, 0., 0., 0.5, 0.5};
-    p.contact.wall                 = {4.82e5, 2.41e5, 0., 0., 0.3, 0.5};
-    p.particles.density            = 2100.;
-    p.particles.source             = "random";
-    p.particles.count              = 400;
-    p.particles.radius_min         = 0.002;
-    p.particles.radius_max         = 0.003;
-    p.particles.region             = {{0., 0., 0.005}, {0.05, 0.05, 0.15}};
-    p.walls.box                    = {{0., 0., 0.}, {0.05, 0.05, 0.16}};
-    return p;
-  }
-} // namespace
 
 // A damped, frictional pour to rest: the energy balance (kinetic + gravitational + elastic +
 // friction + viscous dissipation) closes within 1 % of the energy released.

@@ -106,20 +106,8 @@ TEST(FrictionDecay, SlidingForceFollowsTheDecayedFriction)
 TEST(RollingResistance, PourEnergyBalanceAndLooserPacking)
 {
   auto run = [](const double rolling, double &error, double &height) {
-    GranularBoxParameters p;
-    p.simulation.time_step = 1e-6;
-    p.simulation.gravity   = {0., 0., -9.81};
-    p.contact.law          = "linear";
-    p.contact.sphere       = {4.82e5, 2.41e5, 0., 0., 0.5, 0.5};
-    p.contact.wall         = {4.82e5, 2.41e5, 0., 0., 0.3, 0.5};
+    GranularBoxParameters p    = pour_parameters();
     p.contact.rolling_friction = rolling;
-    p.particles.density    = 2100.;
-    p.particles.source     = "random";
-    p.particles.count      = 400;
-    p.particles.radius_min = 0.002;
-    p.particles.radius_max = 0.003;
-    p.particles.region     = {{0., 0., 0.005}, {0.05, 0.05, 0.15}};
-    p.walls.box            = {{0., 0., 0.}, {0.05, 0.05, 0.16}};
     auto sim = build_granular_box(p, "");
     sim->setup();
     const double e_grav0 = sim->energies().gravitational;

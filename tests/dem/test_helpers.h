@@ -1,6 +1,7 @@
 #ifndef interlock_tests_dem_test_helpers_h
 #define interlock_tests_dem_test_helpers_h
 
+#include <dem/parameters.h>
 #include <dem/simulation.h>
 
 #include <cmath>
@@ -41,6 +42,25 @@ namespace interlock::dem::testing
     s.friction             = mu;
     s.damping              = 2. * linear_damping_ratio(e);
     return s;
+  }
+
+  /** 400 spheres (r 2-3 mm) poured into a 50 mm box: the energy-balance and threads tests. */
+  inline GranularBoxParameters pour_parameters()
+  {
+    GranularBoxParameters p;
+    p.simulation.time_step         = 1e-6;
+    p.simulation.gravity           = {0., 0., -9.81};
+    p.contact.law                  = "linear";
+    p.contact.sphere               = {4.82e5, 2.41e5, 0., 0., 0.5, 0.5};
+    p.contact.wall                 = {4.82e5, 2.41e5, 0., 0., 0.3, 0.5};
+    p.particles.density            = 2100.;
+    p.particles.source             = "random";
+    p.particles.count              = 400;
+    p.particles.radius_min         = 0.002;
+    p.particles.radius_max         = 0.003;
+    p.particles.region             = {{0., 0., 0.005}, {0.05, 0.05, 0.15}};
+    p.walls.box                    = {{0., 0., 0.}, {0.05, 0.05, 0.16}};
+    return p;
   }
 } // namespace interlock::dem::testing
 
