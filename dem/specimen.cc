@@ -124,12 +124,19 @@ namespace interlock::dem
 
   double body_coordination_number(const Simulation &simulation)
   {
-    const SphereSet &s = simulation.spheres();
+    // Grains are the bodies that move: fixed spheres (a geogrid held in place while the
+    // specimen is deposited around it) are neither counted nor touched.
+    const SphereSet &s     = simulation.spheres();
+    const auto       grain = [&s](const std::size_t i) { return s.motion[i] == SphereSet::Motion::free ||
+                                                                 s.motion[i] == SphereSet::Motion::clump_member; };
     std::set<std::pair<std::uint64_t, std::uint64_t>> touching;
     for (const ContactRecord &c : simulation.contacts())
-      if (!c.is_wall)
+      if (!c.is_wall && grain(c.sphere) && grain(c.other))
         touching.insert(std::minmax(s.body[c.sphere], s.body[c.other]));
-    std::set<std::uint64_t> bodies(s.body.begin(), s.body.end());
+    std::set<std::uint64_t> bodies;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (grain(i))
+        bodies.insert(s.body[i]);
     return bodies.empty() ? 0. : 2. * touching.size() / bodies.size();
   }
 

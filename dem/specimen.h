@@ -78,7 +78,7 @@ namespace interlock::dem
   /** Porosity of the grains below the top wall (walls()[5] of box_walls()) in the box. */
   double platen_porosity(const Simulation &simulation, const Vec3 &box_lo, const Vec3 &box_hi);
 
-  /** Grain–grain (body–body) contacts per grain, counting each touching pair of bodies once. */
+  /** Grain–grain (body–body) contacts per grain, counting each touching pair of bodies once; fixed spheres are no grains. */
   double body_coordination_number(const Simulation &simulation);
 
   /** A uniformly distributed random rotation from three uniform numbers in [0, 1) (Shoemake 1992). */

@@ -83,6 +83,21 @@ TEST(Specimen, PlatenPorosityOfACubicLattice)
   EXPECT_NEAR(n, 1. - M_PI / 6., 1e-12);
 }
 
+// Coordination counts grains only: three free spheres in a row (2 contacts, Z = 2·2/3) keep
+// Z = 4/3 when a fixed sphere (a geogrid held in place during deposition) touches one of them.
+TEST(Specimen, CoordinationCountsGrainsOnly)
+{
+  const double d = 0.004, s = 0.999 * d; // spacing just under a diameter: touching
+  Simulation   sim(grain_contacts(), grain_settings());
+  for (int i = 0; i < 3; ++i)
+    sim.spheres().add(i, {i * s, 0., 0.}, 0.5 * d, 2100.);
+  const std::size_t grid = sim.spheres().add(3, {0., 0., -s}, 0.5 * d, 2100.);
+  sim.spheres().fix(grid);
+  sim.setup();
+  EXPECT_EQ(sim.contacts().size(), 3u);
+  EXPECT_NEAR(body_coordination_number(sim), 4. / 3., 1e-12);
+}
+
 // Uniform random rotations: the rotated z axis is uniform on the sphere — mean 0 and
 // ⟨z²⟩ = 1/3 within 4 standard errors of 20,000 samples.
 TEST(Specimen, UniformRotationsAreUniform)
