@@ -15,18 +15,7 @@ case_() {
   sed -e "s|OUT|$dir/out|" -e "$edit" "$here/base.prm" > "$dir/input.prm"
   if [[ $# -ge 5 ]]; then printf '%b' "$5" > "$dir/$4"; fi
   "$exe" "$dir/input.prm" > "$dir/stdout" 2> "$dir/stderr"
-  local rc=$?
-  local msg
-  msg=$(tr '\n' ' ' < "$dir/stderr" | tr -s ' ')
-  local ok=1 why=""
-  if [[ $rc -eq 0 ]]; then ok=0; why="exit code 0"; fi
-  if [[ "$msg" != *"$expect"* ]]; then ok=0; why="$why; message lacks '$expect'"; fi
-  if [[ -e $dir/out/summary.txt || -e $dir/out/series.csv ]]; then ok=0; why="$why; finished-looking output written"; fi
-  if ((ok)); then
-    passed=$((passed + 1)); echo "PASS $name (exit $rc): ${msg:0:150}"
-  else
-    failed=$((failed + 1)); echo "FAIL $name:$why"; echo "  stderr: $msg"
-  fi
+  refused "$name" $? "$expect" "$dir/stderr" "$dir/out/summary.txt" "$dir/out/series.csv"
 }
 
 case_ negative_radius   "Particles/Radius"           's|set Radius          = 0.002|set Radius = -0.002|'

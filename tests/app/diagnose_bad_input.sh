@@ -27,18 +27,7 @@ case_() {
   mkdir -p "$dir/data"
   [[ -n $content ]] && printf '%s\n' "$content" > "$dir/data/test.csv"
   "$exe" diagnose "$dir/data" "$m" --output "$dir/out" > "$dir/stdout" 2> "$dir/stderr"
-  local rc=$?
-  local msg
-  msg=$(tr -s ' \n' '  ' < "$dir/stderr")
-  local ok=1 why=""
-  if [[ $rc -eq 0 ]]; then ok=0; why="exit code 0"; fi
-  if [[ "$msg" != *"$expect"* ]]; then ok=0; why="$why; message lacks '$expect'"; fi
-  if [[ -e $dir/out/report.md ]]; then ok=0; why="$why; report.md written"; fi
-  if ((ok)); then
-    passed=$((passed + 1)); echo "PASS $name (exit $rc): ${msg:0:160}"
-  else
-    failed=$((failed + 1)); echo "FAIL $name:$why"; echo "  stderr: $msg"
-  fi
+  refused "$name" $? "$expect" "$dir/stderr" "$dir/out/report.md"
 }
 
 case_ no_ratio_column "no column stress_ratio" "$good_header

@@ -19,20 +19,7 @@ case_() {
     failed=$((failed + 1)); echo "FAIL $name: the edit changed nothing (stale test)"; return
   fi
   "$exe" "$dir/input.prm" > "$dir/stdout" 2> "$dir/stderr"
-  local rc=$?
-  local msg
-  msg=$(tr '\n' ' ' < "$dir/stderr" | tr -s ' ')
-  local ok=1 why=""
-  if [[ $rc -eq 0 ]]; then ok=0; why="exit code 0"; fi
-  if [[ "$msg" != *"$expect"* ]]; then ok=0; why="$why; message lacks '$expect'"; fi
-  if [[ -e $dir/out/summary.txt || -e $dir/out/monitors.csv || -e $dir/out/coupled.pvd ]]; then
-    ok=0; why="$why; finished-looking output written"
-  fi
-  if ((ok)); then
-    passed=$((passed + 1)); echo "PASS $name (exit $rc): ${msg:0:200}"
-  else
-    failed=$((failed + 1)); echo "FAIL $name:$why"; echo "  stderr: $msg"
-  fi
+  refused "$name" $? "$expect" "$dir/stderr" "$dir/out/summary.txt" "$dir/out/monitors.csv" "$dir/out/coupled.pvd"
 }
 
 case_ no_dem_zone "Coupled/FE domain/Mesh/DEM zone is empty" \
