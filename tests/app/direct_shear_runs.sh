@@ -41,9 +41,9 @@ check "tau from the upper and lower halves agree within 5 %" awk -F, \
 check "unreinforced: a peak (10 % above the residual) and dilation" awk -F, \
   '$1 == "unreinforced_6.7kPa" { ok = ($4 > 1.1 * $6 && $7 > 0.005) } END { exit !ok }' "$out/summary.csv"
 # The grid restrains dilation (the seed: TG1 the lowest dilation): a whole-specimen measure,
-# 25-44 % below unreinforced in every realisation we ran. The issue's "TG1 peak tau/sigma_n
-# above unreinforced" is NOT asserted: the quick tier does not resolve it (two seeds: TG1 alpha
-# 1.04 and 0.97, peaks scattering by +-0.15; single peaks can be jams at the clamped grid edge;
+# 30-44 % below unreinforced in every realisation we ran. The issue's "TG1 peak tau/sigma_n
+# above unreinforced" is NOT asserted: the quick tier does not reproduce it (two seeds: TG1 alpha
+# 0.86 and 0.97, peaks scattering between seeds; single peaks can be jams at the clamped grid edge;
 # README, "Against the seed"); the figures are printed for the log.
 awk -F, '$1 ~ /_6.7kPa$/ { printf "  %s: peak tau/sigma_n %.3f, max dilation %.2f %%\n", $1, $4, 100 * $7 }' "$out/summary.csv"
 check "TG1 max dilation at least 10 % below the unreinforced one" awk -F, \
