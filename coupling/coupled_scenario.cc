@@ -485,6 +485,7 @@ namespace interlock::coupling
       const unsigned int vtu_every =
         p.vtu_interval > 0. ? std::max(1u, static_cast<unsigned int>(std::lround(p.vtu_interval / dt_fe))) : 0u;
       dem::ProgressReporter progress(out, result.fe_steps, root, "coupled");
+      double                surface_work = 0.; // for the gross work, every step
       for (unsigned int n = 1; n <= result.fe_steps; ++n)
       {
         Clock::time_point t0 = Clock::now();
@@ -506,6 +507,9 @@ namespace interlock::coupling
         t0 = Clock::now();
         interface.fe_stepped();
         exchange_s += seconds_since(t0);
+        const double surface_work_now = solid.external_work() - interface.monitors().fe_work;
+        result.surface_load_work_gross += std::abs(surface_work_now - surface_work);
+        surface_work = surface_work_now;
 
         if (n % p.monitor_interval == 0 || n == result.fe_steps)
           monitor_row(m);
@@ -530,6 +534,7 @@ namespace interlock::coupling
         csv.close();
         std::filesystem::rename(dir / "monitors.csv.incomplete", dir / "monitors.csv");
         std::filesystem::rename(dir / "coupled.pvd.incomplete", dir / "coupled.pvd");
+        const double energy_share = std::abs(result.interface_energy_error) / std::max(result.surface_load_work_gross, 1e-300);
         std::ostringstream s;
         s << "Coupled DEM-FE run\n"
           << "  spheres                      " << result.n_spheres << "\n"
@@ -546,10 +551,15 @@ namespace interlock::coupling
           << "  max force balance error      " << dem::fmt(result.max_force_balance_error) << " (relative)\n"
           << "  interface energy error       " << dem::fmt(result.interface_energy_error) << " J of surface-load work "
           << dem::fmt(result.surface_load_work) << " J (max ratio " << dem::fmt(result.max_relative_interface_energy_error)
-          << ")\n"
+          << "), of its gross work " << dem::fmt(result.surface_load_work_gross) << " J: "
+          << dem::fmt(100. * energy_share, "%.3g") << " %\n"
           << "  time: DEM " << dem::fmt(dem_s) << " s, FE " << dem::fmt(fe_s) << " s, exchange " << dem::fmt(exchange_s)
           << " s (" << dem::fmt(100. * exchange_s / std::max(dem_s, 1e-12), "%.2g") << " % of DEM), total "
           << dem::fmt(result.total_seconds) << " s\n";
+        if (result.surface_load_work_gross > 0. && energy_share > 0.01)
+          s << "  WARNING: the interface energy error is " << dem::fmt(100. * energy_share, "%.3g")
+            << " % of the load's gross work (above 1 %): the exchange is inaccurate at this FE step. "
+               "Reduce FE domain/Time/Time step (the error falls about as its cube; docs/coupling.md).\n";
         std::ofstream summary(dir / "summary.txt");
         summary << s.str();
         AssertThrow(summary, dealii::ExcMessage("Cannot write " + (dir / "summary.txt").string() + "."));

@@ -81,6 +81,12 @@ namespace interlock::coupling
     double fe_interface_work = 0., dem_interface_work = 0., interface_energy_error = 0.;
     /** Work of the FE surface loads and tractions, J (FE external work minus interface work). */
     double surface_load_work = 0.;
+    /**
+     * Σ |ΔW| of that work over the FE steps, J: the energy the load put in and took out. Under a
+     * cyclic load the net work returns to nearly 0 each cycle; this is the scale the interface
+     * energy error is measured against.
+     */
+    double surface_load_work_gross = 0.;
     /** Largest |E_int| over the run relative to the surface load work at that time. */
     double max_relative_interface_energy_error = 0.;
     /** Mean settlement (−u_z, m) of the zone's floor and roof (if FE faces), and of the top surface centre. */

@@ -57,6 +57,8 @@ namespace interlock::fem
         return LoadHistory::Kind::sine;
       if (name == "half-sine pulse")
         return LoadHistory::Kind::half_sine_pulse;
+      if (name == "haversine pulse")
+        return LoadHistory::Kind::haversine_pulse;
       if (name == "ramp")
         return LoadHistory::Kind::ramp;
       return LoadHistory::Kind::constant;
@@ -150,6 +152,13 @@ namespace interlock::fem
           return std::sin(2. * pi * frequency * time);
         case Kind::half_sine_pulse:
           return (time >= 0. && time <= duration) ? std::sin(pi * time / duration) : 0.;
+        case Kind::haversine_pulse:
+          {
+            if (time < 0. || time > duration)
+              return 0.;
+            const double s = std::sin(pi * time / duration);
+            return s * s;
+          }
         case Kind::ramp:
           {
             if (time >= duration)
@@ -172,6 +181,7 @@ namespace interlock::fem
         case Kind::sine:
           return 1. / frequency;
         case Kind::half_sine_pulse:
+        case Kind::haversine_pulse:
         case Kind::ramp:
           return duration;
       }
@@ -190,6 +200,7 @@ namespace interlock::fem
         case Kind::sine:
           return 0.25 / frequency;
         case Kind::half_sine_pulse:
+        case Kind::haversine_pulse:
           return 0.5 * duration;
         case Kind::ramp:
           return duration;
@@ -336,9 +347,10 @@ namespace interlock::fem
                         "scaled by History.");
       prm.declare_entry("History",
                         "constant",
-                        Patterns::Selection("constant|haversine|sine|half-sine pulse|ramp"),
+                        Patterns::Selection("constant|haversine|sine|half-sine pulse|haversine pulse|ramp"),
                         "Time factor of Pressure: constant 1; haversine sin^2(pi f t); sine "
-                        "sin(2 pi f t); half-sine pulse sin(pi t / T) for t <= T; ramp "
+                        "sin(2 pi f t); half-sine pulse sin(pi t / T) for t <= T; haversine pulse "
+                        "sin^2(pi t / T) for t <= T (smooth at both ends); ramp "
                         "sin^2(pi t / (2 T)) for t <= T, then 1 (a smooth quasi-static loading).");
       prm.declare_entry("Frequency", "5", Patterns::Double(), "f of haversine and sine (Hz).");
       prm.declare_entry("Pulse duration", "0.01", Patterns::Double(), "T of the pulse or the ramp (s).");
@@ -694,7 +706,8 @@ namespace interlock::fem
           AssertThrow(finite_positive(h.frequency),
                       ExcMessage(p + "Load/Frequency = " + format(h.frequency) +
                                  " Hz: a cyclic History needs a frequency > 0."));
-        if (h.kind == LoadHistory::Kind::half_sine_pulse || h.kind == LoadHistory::Kind::ramp)
+        if (h.kind == LoadHistory::Kind::half_sine_pulse || h.kind == LoadHistory::Kind::haversine_pulse ||
+            h.kind == LoadHistory::Kind::ramp)
           AssertThrow(finite_positive(h.duration),
                       ExcMessage(p + "Load/Pulse duration = " + format(h.duration) +
                                  " s: must be > 0."));

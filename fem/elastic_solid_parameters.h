@@ -148,13 +148,19 @@ namespace interlock::fem
       sine,
       /** f = sin(π t / T) for 0 <= t <= T, 0 afterwards (one smooth pulse of duration T). */
       half_sine_pulse,
+      /**
+       * f = sin²(π t / T) for 0 <= t <= T, 0 afterwards: a pulse of duration T whose slope is
+       * continuous at both ends too (a half sine has kinks there, whose high frequencies the
+       * FE mesh cannot carry).
+       */
+      haversine_pulse,
       /** f = sin²(π t / (2T)) for 0 <= t <= T, 1 afterwards (a smooth ramp to a constant load). */
       ramp
     };
     Kind kind = Kind::constant;
     /** f_L in Hz for haversine and sine; > 0 there. */
     double frequency = 0.;
-    /** Duration T in s for half_sine_pulse and ramp; > 0 there. */
+    /** Duration T in s for the pulses and ramp; > 0 there. */
     double duration = 0.;
 
     /** f(t). */

@@ -127,6 +127,43 @@ TEST(Coupled, InterfaceEnergyErrorFallsWithTheFeStep)
          fine.fe_time_step, fine.sub_steps, ratio, verdict(ratio > 2.));
 }
 
+TEST(Coupled, InterfaceEnergyErrorIsSmallUnderACyclicLoad)
+{
+  // The column under a static 2 kPa (ramped in over 10 ms) and three cycles of a 25 Hz
+  // haversine of 8 kPa on top: 2 to 10 kPa, as a capping layer sees passing axles on top of
+  // the track's dead weight, so the grains never leave the FE faces. The load's net work
+  // returns to nearly 0 each cycle, so the scale is its gross work Σ |ΔW| over the FE steps.
+  // Issue 7: the interface energy error E_int below 1 % of it (measured 6.1e-4), and falling
+  // with Δt_F (2e-4 s, N = 11 against 1e-4 s, N = 6; measured 9.7 x). Unloaded to 0 the grains
+  // lift off and hit the faces again: that needs an FE step that resolves the contact time
+  // (docs/coupling.md, "Impacts").
+  coupling::CoupledParameters p = column("coupled_test_cyclic_np" + std::to_string(n_ranks()));
+  p.solid.surface_loads[0].pressure = 2e3;
+  fem::SurfaceLoad cyclic           = p.solid.surface_loads[0];
+  cyclic.pressure                   = 8e3;
+  cyclic.history.kind               = fem::LoadHistory::Kind::haversine;
+  cyclic.history.frequency          = 25.;
+  p.solid.surface_loads.push_back(cyclic);
+  p.end_time = 3. / cyclic.history.frequency;
+  std::ostringstream            log;
+  const coupling::CoupledResult coarse = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
+  p.solid.time_step                    = 1e-4;
+  p.output_directory += "_fine";
+  const coupling::CoupledResult fine = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
+
+  const double share_coarse = std::abs(coarse.interface_energy_error) / coarse.surface_load_work_gross;
+  const double share_fine   = std::abs(fine.interface_energy_error) / fine.surface_load_work_gross;
+  EXPECT_GT(coarse.surface_load_work_gross, 10. * std::abs(coarse.surface_load_work)); // it is cyclic
+  EXPECT_LT(share_coarse, 0.01);
+  EXPECT_LT(share_fine, share_coarse);
+  EXPECT_LT(coarse.max_force_balance_error, 1e-12);
+  report("coupling.cyclic: E_int %.3g J of gross load work %.3g J (net %.3g J): %.2e (< 1e-2) -> %s; at dt_F = %.0e s "
+         "%.2e: %.3g x smaller (falls) -> %s\n",
+         coarse.interface_energy_error, coarse.surface_load_work_gross, coarse.surface_load_work, share_coarse,
+         verdict(share_coarse < 0.01), fine.fe_time_step, share_fine, share_coarse / share_fine,
+         verdict(share_fine < share_coarse));
+}
+
 TEST(Coupled, EquivalentContinuumGivesTheSameSurfaceSettlement)
 {
   // Replace the DEM block by an FE layer of its homogenised stiffness: each column of the

@@ -146,6 +146,11 @@ TEST(InputErrors, TimeStepTooLargeForTheLoadPeriod)
                       "subsection Time\n set Time step = 0.01\nend"),
             "");
   expect_error("subsection Load\n set History = sine\n set Frequency = 0\nend", "Track foundation/Load/Frequency");
+  expect_error("subsection Load\n set History = haversine pulse\n set Pulse duration = 0.01\nend\n"
+               "subsection Time\n set Time step = 1e-3\nend",
+               "Track foundation/Time/Time step");
+  expect_error("subsection Load\n set History = haversine pulse\n set Pulse duration = 0\nend",
+               "Track foundation/Load/Pulse duration");
 }
 
 TEST(InputErrors, OtherEntries)
