@@ -71,6 +71,19 @@ namespace interlock::coupling
       out << "</Collection>\n</VTKFile>\n";
       AssertThrow(out, dealii::ExcMessage("Cannot write " + file + "."));
     }
+
+    // "x, y, z" into @p point; false unless it is exactly three numbers.
+    bool parse_point(const std::string &text, fem::Point3 &point)
+    {
+      const std::vector<std::string> xyz = dealii::Utilities::split_string_list(text, ',');
+      bool                           ok  = xyz.size() == 3;
+      for (unsigned int d = 0; ok && d < 3; ++d)
+      {
+        std::istringstream in(xyz[d]);
+        ok = static_cast<bool>(in >> point[d]) && (in >> std::ws).eof();
+      }
+      return ok;
+    }
   } // namespace
 
   void CoupledParameters::declare(dealii::ParameterHandler &prm)
@@ -115,6 +128,11 @@ namespace interlock::coupling
                         "DEM steps per FE step, N = Delta t_F / Delta t_D; 0 chooses the smallest N "
                         "that keeps Delta t_D within DEM zone/Time step safety x the critical step.");
       prm.declare_entry("End time", "0.1", Double(), "Simulated time (s).");
+      prm.declare_entry("Initial velocity", "0, 0, 0", dealii::Patterns::Anything(),
+                        "A uniform velocity vx, vy, vz (m/s) of the FE domain and the grains at t = 0: a "
+                        "rigid-body translation, the check that the exchange is frame-invariant. The FE "
+                        "faces must allow it (a roller holds its normal component) and it may have no "
+                        "component normal to a rigid zone wall. Rayleigh alpha and Local damping slow it.");
       prm.leave_subsection();
 
       prm.enter_subsection("Output");
@@ -155,6 +173,9 @@ namespace interlock::coupling
       boundary_id = prm.get_integer("Boundary id");
       sub_steps   = prm.get_integer("Sub-steps");
       end_time    = prm.get_double("End time");
+      AssertThrow(parse_point(prm.get("Initial velocity"), initial_velocity),
+                  dealii::ExcMessage(path + "Coupling/Initial velocity = '" + prm.get("Initial velocity") +
+                                     "' is not 'vx, vy, vz' in m/s."));
       prm.leave_subsection();
 
       prm.enter_subsection("Output");
@@ -166,16 +187,9 @@ namespace interlock::coupling
       {
         if (item.empty())
           continue;
-        const std::vector<std::string> xyz = dealii::Utilities::split_string_list(item, ',');
-        fem::Point3                    point{};
-        bool                           ok = xyz.size() == 3;
-        for (unsigned int d = 0; ok && d < 3; ++d)
-        {
-          std::istringstream in(xyz[d]);
-          ok = static_cast<bool>(in >> point[d]) && (in >> std::ws).eof();
-        }
-        AssertThrow(ok, dealii::ExcMessage(path + "Output/Monitor points: '" + item +
-                                           "' is not 'x, y, z' in m (points separated by ';')."));
+        fem::Point3 point{};
+        AssertThrow(parse_point(item, point), dealii::ExcMessage(path + "Output/Monitor points: '" + item +
+                                                                 "' is not 'x, y, z' in m (points separated by ';')."));
         monitor_points.push_back(point);
       }
       prm.leave_subsection();
@@ -216,6 +230,10 @@ namespace interlock::coupling
                                           "own answer only with a lumped mass matrix (with consistent mass the "
                                           "sub-cycled exchange diverges). Set it to lumped (the default here)."));
     AssertThrow(positive(end_time), dealii::ExcMessage(path + "Coupling/End time must be > 0 s."));
+    const std::string conflict = fem::uniform_motion_conflict(solid.face_conditions, initial_velocity);
+    AssertThrow(conflict.empty(), dealii::ExcMessage(path + "Coupling/Initial velocity: " + conflict +
+                                                     " (FE domain/Boundary conditions). Give it only components "
+                                                     "those faces let the domain move in."));
     AssertThrow(end_time / solid.time_step <= 1e7,
                 dealii::ExcMessage(path + "Coupling/End time / FE domain/Time/Time step exceeds 1e7 FE steps."));
     AssertThrow(!output_directory.empty(), dealii::ExcMessage(path + "Output/Directory must not be empty."));
@@ -244,6 +262,8 @@ namespace interlock::coupling
       // --- FE ---------------------------------------------------------------------------
       fem::ElasticSolid solid(p.solid, comm);
       solid.setup();
+      if (p.initial_velocity != fem::Point3{{0., 0., 0.}})
+        solid.add_uniform_velocity(p.initial_velocity);
       result.n_fe_dofs = solid.n_dofs();
       const double dt_fe = p.solid.time_step;
 
@@ -292,7 +312,14 @@ namespace interlock::coupling
                                          "xyz"[axis] + " is only partly covered by FE faces (" + dem::fmt(area) +
                                          " of " + dem::fmt(full) + " m^2). A zone face must be all FE or all outside the mesh."));
           if (area < 1e-9 * full)
+          {
             rigid_faces.push_back({axis, upper});
+            AssertThrow(p.initial_velocity[axis] == 0.,
+                        dealii::ExcMessage(path + "Coupling/Initial velocity has the " + std::string(1, "xyz"[axis]) + " component " +
+                                           dem::fmt(p.initial_velocity[axis]) + " m/s, but the zone's " +
+                                           (upper ? "+" : "-") + "xyz"[axis] +
+                                           " face is a rigid wall (no FE there), which would not move with it."));
+          }
         }
       result.has_roof  = interface.area_on_plane(2, zone.upper[2]) > 0.;
       result.has_floor = interface.area_on_plane(2, zone.lower[2]) > 0.;
@@ -330,6 +357,8 @@ namespace interlock::coupling
                                  {zone.lower[0] + (i + 0.5) * d, zone.lower[1] + (j + 0.5) * d, zone.lower[2] + (k + 0.5) * d},
                                  r, p.density);
         n_spheres = sim->spheres().size();
+        for (dem::Vec3 &v : sim->spheres().velocity)
+          v = {p.initial_velocity[0], p.initial_velocity[1], p.initial_velocity[2]};
 
         const dem::Vec3         lo{zone.lower[0], zone.lower[1], zone.lower[2]}, hi{zone.upper[0], zone.upper[1], zone.upper[2]};
         const std::vector<dem::Wall> box_walls = dem::box_walls(lo, hi); // -x, +x, -y, +y, -z, +z
@@ -463,6 +492,8 @@ namespace interlock::coupling
         result.monitor_sigma_zz.push_back(sigma);
         result.floor_settlement   = floor;
         result.roof_settlement    = roof;
+        result.floor_force        = floor_force;
+        result.roof_force         = roof_force;
         result.surface_settlement = surface;
         result.surface_load_work  = surface_w;
         if (root)
@@ -520,6 +551,17 @@ namespace interlock::coupling
       progress.finish();
 
       const ExchangeMonitors &m = interface.monitors();
+      {
+        std::array<double, 2> energies{};
+        if (root)
+        {
+          const dem::EnergyBalance &e = sim->energies();
+          energies                    = {{e.elastic, e.dissipated_friction + e.dissipated_viscous}};
+        }
+        MPI_Bcast(energies.data(), 2, MPI_DOUBLE, 0, comm);
+        result.dem_elastic_energy    = energies[0];
+        result.dem_dissipated_energy = energies[1];
+      }
       result.dem_wall_force         = m.dem_wall_force;
       result.fe_interface_work      = m.fe_work;
       result.dem_interface_work     = m.dem_work;

@@ -48,6 +48,13 @@ namespace interlock::coupling
     unsigned int boundary_id = 6;     ///< FE faces that are DEM walls
     unsigned int sub_steps   = 0;     ///< N = Δt_F / Δt_D; 0: the smallest N within the safety
     double       end_time    = 0.1;   ///< s
+    /**
+     * A uniform velocity of the FE domain and the grains at t = 0 (m/s), the rigid-body check
+     * of the coupling: the FE's faces must allow it (FE domain/Boundary conditions), and it may
+     * have no component normal to a rigid zone wall. Mass-proportional Rayleigh damping and
+     * local damping slow it down; contact dashpots do not.
+     */
+    fem::Point3 initial_velocity = {{0., 0., 0.}};
 
     /** Subsection Output. */
     std::string  output_directory = "output/coupled";
@@ -91,6 +98,13 @@ namespace interlock::coupling
     double max_relative_interface_energy_error = 0.;
     /** Mean settlement (−u_z, m) of the zone's floor and roof (if FE faces), and of the top surface centre. */
     double floor_settlement = 0., roof_settlement = 0., surface_settlement = 0.;
+    /** At the end: the grains' force on the floor and on the roof, z, N (time-averaged over the last step). */
+    double floor_force = 0., roof_force = 0.;
+    /**
+     * At the end, of the DEM: elastic energy of the contacts, and the energy dissipated by
+     * friction and contact dashpots since the start (J). Both depend on relative motion only.
+     */
+    double dem_elastic_energy = 0., dem_dissipated_energy = 0.;
     bool   has_roof = false, has_floor = false;
     /** Times of the rows of monitors.csv, s, and σ_zz at each monitor point there, Pa (tension +). */
     std::vector<double>              monitor_times;

@@ -47,10 +47,10 @@ namespace interlock::coupling
         id_.push_back(vertices[i].id);
         reference_.push_back(to_vec(vertices[i].position));
         displacement_.push_back(to_vec(vertices[i].displacement));
+        velocity_.push_back(to_vec(vertices[i].velocity));
+        acceleration_.push_back(to_vec(vertices[i].acceleration));
       }
       previous_displacement_ = displacement_;
-      velocity_.assign(id_.size(), {});
-      acceleration_.assign(id_.size(), {});
       wall_ = displacement_;
       for (const std::size_t i : order)
         mass_.push_back(to_vec(vertices[i].mass));

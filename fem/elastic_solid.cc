@@ -703,6 +703,21 @@ namespace interlock::fem
 
 
 
+  void
+  ElasticSolid::Implementation::add_uniform_velocity(const Point3 &v)
+  {
+    const std::string conflict = uniform_motion_conflict(parameters.face_conditions, v);
+    AssertThrow(conflict.empty(), dealii::ExcMessage("ElasticSolid::add_uniform_velocity: " + conflict + "."));
+    AssertThrow(!dynamics_initialized,
+                dealii::ExcMessage("ElasticSolid::add_uniform_velocity: call it before the first advance()."));
+    for (unsigned int k = 0; k < owned_dof_component.size(); ++k)
+      velocity[locally_owned_dofs.nth_index_in_set(k)] += v[owned_dof_component[k]];
+    velocity.compress(dealii::VectorOperation::insert);
+    update_ghosts();
+  }
+
+
+
   SolveInfo
   ElasticSolid::Implementation::advance()
   {
@@ -916,6 +931,12 @@ namespace interlock::fem
   ElasticSolid::reset_state(const double time)
   {
     implementation->reset_state(time);
+  }
+
+  void
+  ElasticSolid::add_uniform_velocity(const Point3 &v)
+  {
+    implementation->add_uniform_velocity(v);
   }
 
   SolveInfo

@@ -149,6 +149,15 @@ namespace interlock::fem
     reset_state(const double time = 0.);
 
     /**
+     * Add the uniform velocity @p v (m/s) to the whole domain: a rigid-body translation,
+     * before the first advance() (the initial acceleration is computed from it). Fixed faces
+     * must then see v = 0 and roller and absorbing faces no normal component; throws naming
+     * the face otherwise. Mass-proportional Rayleigh damping (α) and dashpots act on it.
+     */
+    void
+    add_uniform_velocity(const Point3 &v);
+
+    /**
      * One Newmark step from time t to t + Δt with the loads at t + Δt (surface loads and
      * tractions from their histories, vertex forces as currently set). The first call
      * builds the effective matrix and its AMG and computes the initial acceleration from

@@ -49,6 +49,8 @@ namespace interlock::fem
     solve_static(const double time);
     void
     reset_state(const double time);
+    void
+    add_uniform_velocity(const Point3 &v);
     SolveInfo
     advance();
     double

@@ -211,6 +211,24 @@ namespace interlock::fem
 
 
   std::string
+  uniform_motion_conflict(const std::array<FaceCondition, 6> &conditions, const Point3 &v)
+  {
+    static const char *const face_name[6] = {"x_min", "x_max", "y_min", "y_max", "bottom", "top"};
+    for (unsigned int f = 0; f < 6; ++f)
+      {
+        const bool fixes_all    = conditions[f] == FaceCondition::fixed;
+        const bool fixes_normal = conditions[f] == FaceCondition::roller || conditions[f] == FaceCondition::absorbing;
+        if ((fixes_all && (v[0] != 0. || v[1] != 0. || v[2] != 0.)) || (fixes_normal && v[f / 2] != 0.))
+          return "the " + std::string(face_name[f]) + " face is " + to_string(conditions[f]) + ", which holds " +
+                 (fixes_all ? std::string("every component") : std::string("the ") + "xyz"[f / 2] + " component") +
+                 " of (" + format(v[0]) + ", " + format(v[1]) + ", " + format(v[2]) + ") m/s";
+      }
+    return "";
+  }
+
+
+
+  std::string
   to_string(const FaceCondition condition)
   {
     switch (condition)

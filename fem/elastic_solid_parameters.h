@@ -281,6 +281,13 @@ namespace interlock::fem
   /** Name of a FaceCondition as in the .prm ("roller"). */
   std::string
   to_string(const FaceCondition condition);
+
+  /**
+   * Why the outer faces @p conditions do not allow a rigid translation at the uniform velocity
+   * @p v (a fixed face any, a roller or absorbing face a normal component), or "" if they do.
+   */
+  std::string
+  uniform_motion_conflict(const std::array<FaceCondition, 6> &conditions, const Point3 &v);
 } // namespace interlock::fem
 
 #endif

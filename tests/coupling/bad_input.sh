@@ -40,5 +40,11 @@ case_ negative_stiffness "Coupled/DEM zone/Normal stiffness must be > 0" \
   "s|set Normal stiffness     = 1e6|set Normal stiffness = -1e6|"
 case_ zone_outside_mesh "Coupled/FE domain/Mesh/DEM zone" \
   "s|set DEM zone          = 0, 0, -0.2, 0.2, 0.2, -0.1|set DEM zone = 0, 0, -0.5, 0.2, 0.2, -0.1|"
+case_ velocity_not_a_vector "Coupled/Coupling/Initial velocity = '0, 1' is not 'vx, vy, vz'" \
+  "s|set End time    = 0.06|set End time = 0.06\n    set Initial velocity = 0, 1|"
+case_ velocity_against_fixed_base "Coupled/Coupling/Initial velocity: the bottom face is fixed" \
+  "s|set End time    = 0.06|set End time = 0.06\n    set Initial velocity = 0, 0, 0.1|"
+case_ velocity_through_rigid_zone_wall "Coupled/Coupling/Initial velocity has the x component 0.1 m/s, but the zone's -x face is a rigid wall" \
+  "s|set End time    = 0.06|set End time = 0.06\n    set Initial velocity = 0.1, 0, 0|;s|set X min  = roller|set X min = free|;s|set X max  = roller|set X max = free|;s|set Bottom = fixed|set Bottom = roller|"
 
 finish "coupling.bad_input"

@@ -164,6 +164,63 @@ TEST(Coupled, InterfaceEnergyErrorIsSmallUnderACyclicLoad)
          verdict(share_fine < share_coarse));
 }
 
+TEST(Coupled, RigidTranslationChangesNoContactForceAndDoesNoInterfaceWork)
+{
+  // The patch test of the coupling (issue 7, verification.md's coupling invariants). The
+  // column floats in z: rollers on its sides, its base free, squeezed between the surface
+  // load and an equal traction on the base, both ramped to 10 kPa over 10 ms. Its DEM zone spans
+  // the width: floor and roof are FE faces, the sides rigid walls the grains slide along
+  // (frictionless). Run it at rest, and again with all of it, FE and grains, moving at
+  // 0.05 m/s in z from the start. A rigid translation must be invisible to the physics: the
+  // grains' loads on the FE, every contact (their elastic energy) and the interface energy
+  // error E_int must be those of the run at rest.
+  // - No damping that acts on absolute velocity: no Rayleigh α, no local damping.
+  // - No contact dashpots either (restitution 1). The lattice's lateral contacts sit at zero
+  //   overlap, so a dashpot force switches on and off with round-off in their distance: a
+  //   shift of 5 nm then changes the floor load by 1 %.
+  // - 5 ms, half the ramp: the undamped lattice is chaotic. The difference grows from
+  //   round-off, about 100 x per 5 ms (2e-11 at 5 ms, 1e-9 at 10 ms, 7e-8 at 15 ms).
+  coupling::CoupledParameters p = column("coupled_test_rigid_np" + std::to_string(n_ranks()));
+  fem::ElasticSolidParameters &s = p.solid;
+  for (fem::Layer &l : s.domain.layers)
+    l.material.rayleigh_alpha = 0.;
+  s.face_conditions[4] = fem::FaceCondition::free;
+  fem::BoundaryTraction base;
+  base.boundary_id     = 4;
+  base.traction        = {{0., 0., 10e3}};
+  base.history         = s.surface_loads[0].history;
+  s.boundary_tractions = {base};
+  p.local_damping      = 0.;
+  p.restitution        = 1.;
+  p.end_time           = 0.005;
+  std::ostringstream            log;
+  const coupling::CoupledResult rest = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
+  p.initial_velocity                 = {{0., 0., 0.05}};
+  p.output_directory += "_moving";
+  const coupling::CoupledResult moving = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
+
+  // Contact forces: the grains' load on the floor and the roof, and the elastic energy of all
+  // contacts. The positions carry a shift of 0.25 mm, 100 x the overlaps; round-off only, 1e-8.
+  auto relative = [](const double a, const double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); };
+  const double floor = relative(moving.floor_force, rest.floor_force), roof = relative(moving.roof_force, rest.roof_force);
+  const double elastic = relative(moving.dem_elastic_energy, rest.dem_elastic_energy);
+  EXPECT_GT(std::abs(rest.floor_force), 0.25 * 10e3 * 0.04); // the zone carries the load
+  EXPECT_LT(floor, 1e-8);
+  EXPECT_LT(roof, 1e-8);
+  EXPECT_LT(elastic, 1e-8);
+  // Interface work: the translation adds v·(impulse) to the FE's and the grains' side alike,
+  // so E_int stays; its change within 1e-8 of the external work (issue 7).
+  const double work = std::abs(moving.interface_energy_error - rest.interface_energy_error) / rest.surface_load_work;
+  EXPECT_LT(work, 1e-8);
+  // And the zone moved as a whole: the floor's mean settlement is the rest run's minus v t.
+  const double shift = relative(rest.floor_settlement - moving.floor_settlement, 0.05 * p.end_time);
+  EXPECT_LT(shift, 1e-8);
+  report("coupling.rigid: moving at 0.05 m/s vs at rest: floor load %.6g N (rel. diff %.1e), roof %.1e, contact "
+         "energy %.1e (< 1e-8); E_int change %.1e of the load's work %.3g J (< 1e-8); floor moved v t to %.1e -> %s\n",
+         rest.floor_force, floor, roof, elastic, work, rest.surface_load_work, shift,
+         verdict(floor < 1e-8 && roof < 1e-8 && elastic < 1e-8 && work < 1e-8 && shift < 1e-8));
+}
+
 TEST(Coupled, EquivalentContinuumGivesTheSameSurfaceSettlement)
 {
   // Replace the DEM block by an FE layer of its homogenised stiffness: each column of the
