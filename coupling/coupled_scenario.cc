@@ -552,15 +552,16 @@ namespace interlock::coupling
 
       const ExchangeMonitors &m = interface.monitors();
       {
-        std::array<double, 2> energies{};
+        std::array<double, 3> energies{};
         if (root)
         {
           const dem::EnergyBalance &e = sim->energies();
-          energies                    = {{e.elastic, e.dissipated_friction + e.dissipated_viscous}};
+          energies = {{e.elastic, e.dissipated_friction + e.dissipated_viscous, sim->energy_balance_error()}};
         }
-        MPI_Bcast(energies.data(), 2, MPI_DOUBLE, 0, comm);
-        result.dem_elastic_energy    = energies[0];
-        result.dem_dissipated_energy = energies[1];
+        MPI_Bcast(energies.data(), 3, MPI_DOUBLE, 0, comm);
+        result.dem_elastic_energy       = energies[0];
+        result.dem_dissipated_energy    = energies[1];
+        result.dem_energy_balance_error = energies[2];
       }
       result.dem_wall_force         = m.dem_wall_force;
       result.fe_interface_work      = m.fe_work;
@@ -595,6 +596,7 @@ namespace interlock::coupling
           << dem::fmt(result.surface_load_work) << " J (max ratio " << dem::fmt(result.max_relative_interface_energy_error)
           << "), of its gross work " << dem::fmt(result.surface_load_work_gross) << " J: "
           << dem::fmt(100. * energy_share, "%.3g") << " %\n"
+          << "  DEM energy balance error     " << dem::fmt(result.dem_energy_balance_error) << " J\n"
           << "  time: DEM " << dem::fmt(dem_s) << " s, FE " << dem::fmt(fe_s) << " s, exchange " << dem::fmt(exchange_s)
           << " s (" << dem::fmt(100. * exchange_s / std::max(dem_s, 1e-12), "%.2g") << " % of DEM), total "
           << dem::fmt(result.total_seconds) << " s\n";

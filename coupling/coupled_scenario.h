@@ -105,6 +105,12 @@ namespace interlock::coupling
      * friction and contact dashpots since the start (J). Both depend on relative motion only.
      */
     double dem_elastic_energy = 0., dem_dissipated_energy = 0.;
+    /**
+     * The DEM's own energy balance at the end (dem::Simulation::energy_balance_error(), J): its
+     * kinetic, elastic and dissipated energy against the work of its walls. It is the DEM
+     * integrator's error; E_int is the exchange's.
+     */
+    double dem_energy_balance_error = 0.;
     bool   has_roof = false, has_floor = false;
     /** Times of the rows of monitors.csv, s, and σ_zz at each monitor point there, Pa (tension +). */
     std::vector<double>              monitor_times;

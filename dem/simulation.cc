@@ -925,6 +925,55 @@ namespace interlock::dem
     ++n_rebuilds_;
   }
 
+    unsigned int Simulation::choose_face_contacts(const std::size_t i, std::uint32_t (&chosen)[8]) const
+  {
+    constexpr unsigned int capacity = 16;
+    constexpr double       cos_merge = 0.8660254037844386; // cos 30°
+    const Vec3             x = spheres_.position[i];
+    const double           r = spheres_.radius[i];
+    std::uint32_t          candidate[capacity];
+    double                 distance_sq[capacity];
+    Vec3                   normal[capacity];
+    unsigned int           n = 0;
+    for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1] && n < capacity; ++k)
+    {
+      const Wall &wall = walls_[wall_index_[k]];
+      if (!wall.deformable())
+        continue;
+      const Vec3   dx   = wall.closest_point(x) - x;
+      const double d_sq = norm_square(dx);
+      if (d_sq >= r * r || d_sq == 0.)
+        continue;
+      // Insertion by distance. Distances equal to 1e-9 keep the wall order: a sphere over a
+      // shared edge has the same closest point on both triangles up to round-off, and which
+      // one it picks must not follow round-off (1 and 2 FE ranks differ there).
+      unsigned int j = n++;
+      for (; j > 0 && distance_sq[j - 1] > d_sq * (1. + 1e-9); --j)
+      {
+        candidate[j]   = candidate[j - 1];
+        distance_sq[j] = distance_sq[j - 1];
+        normal[j]      = normal[j - 1];
+      }
+      candidate[j]   = k;
+      distance_sq[j] = d_sq;
+      normal[j]      = (1. / std::sqrt(d_sq)) * dx;
+    }
+    unsigned int n_chosen = 0;
+    Vec3         chosen_normal[8];
+    for (unsigned int q = 0; q < n && n_chosen < 8; ++q)
+    {
+      bool distinct = true;
+      for (unsigned int a = 0; distinct && a < n_chosen; ++a)
+        distinct = dot(normal[q], chosen_normal[a]) < cos_merge;
+      if (distinct)
+      {
+        chosen[n_chosen]          = candidate[q];
+        chosen_normal[n_chosen++] = normal[q];
+      }
+    }
+    return n_chosen;
+  }
+
   template <typename Law>
   void Simulation::compute_forces(const std::vector<Law> &sphere_laws,
                                   const std::vector<Law> &wall_laws, const Kick kick)
@@ -1015,6 +1064,8 @@ namespace interlock::dem
     const double alpha        = settings_.local_damping;
     const bool   has_rolling  = std::any_of(sphere_laws.begin(), sphere_laws.end(),
                                             [](const Law &law) { return law.rolling_friction > 0.; });
+    const bool   has_deformable_walls =
+      std::any_of(walls_.begin(), walls_.end(), [](const Wall &w) { return w.deformable(); });
     long         bad          = -1;
     double       max_speed_sq = 0.;
 #pragma omp parallel for schedule(static) reduction(+ : friction, viscous, local) \
@@ -1065,27 +1116,23 @@ namespace interlock::dem
           }
         }
 
-      // Contacts with deformable triangles this sphere has so far: one contact per face point
-      // (a sphere over an edge or corner shared by several triangles touches the first).
-      std::uint32_t face_contacts[8];
+      // Contacts with deformable triangles (the coupling's images of FE faces), chosen first:
+      // each touching triangle's closest point (in its face, on an edge or at a vertex),
+      // nearest first, and one is dropped when its normal lies within 30° of a nearer one's.
+      // Over an edge or corner of a flat or slightly folded surface a sphere then touches once,
+      // and continuously as it moves across (a face, the shared edge on a convex fold, the
+      // nearer face on a concave one); in a corner of the cavity (90°) it touches each face.
+      std::uint32_t face_contact[8];
       unsigned int  n_face_contacts = 0;
+      if (has_deformable_walls)
+        n_face_contacts = choose_face_contacts(static_cast<std::size_t>(i), face_contact);
       for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
       {
         const Wall &wall     = walls_[wall_index_[k]];
-        Vec3        c;
-        bool        touching = true;
-        if (wall.deformable())
-        {
-          touching = wall.face_point(x[i], c);
-          for (unsigned int q = 0; touching && q < n_face_contacts; ++q)
-          {
-            Vec3 earlier;
-            walls_[wall_index_[face_contacts[q]]].face_point(x[i], earlier);
-            touching = norm_square(c - earlier) > 1e-18 * r[i] * r[i];
-          }
-        }
-        else
-          c = wall.closest_point(x[i]);
+        const Vec3  c        = wall.closest_point(x[i]);
+        bool        touching = !wall.deformable();
+        for (unsigned int q = 0; !touching && q < n_face_contacts; ++q)
+          touching = face_contact[q] == k;
         const Vec3   dx   = c - x[i];
         const double d_sq = norm_square(dx);
         if (!touching || d_sq >= r[i] * r[i] || d_sq == 0.)
@@ -1101,8 +1148,6 @@ namespace interlock::dem
           wall_xi_[k]    = {};
           continue;
         }
-        if (wall.deformable() && n_face_contacts < 8)
-          face_contacts[n_face_contacts++] = k;
         const double d      = std::sqrt(d_sq);
         const Vec3   normal = (1. / d) * dx;
         const Vec3   point  = x[i] + (r[i] - 0.5 * (r[i] - d)) * normal;
@@ -1417,15 +1462,10 @@ namespace interlock::dem
       for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
       {
         const Wall &wall = walls_[wall_index_[k]];
-        Vec3        c;
-        if (wall.deformable())
-        {
-          // Face contacts only, one per point (as the time loop): a skipped one holds no force.
-          if (!wall.face_point(x[i], c) || norm_square(wall_force_[k]) == 0.)
-            continue;
-        }
-        else
-          c = wall.closest_point(x[i]);
+        // A deformable triangle the time loop did not choose (choose_face_contacts) holds no force.
+        if (wall.deformable() && norm_square(wall_force_[k]) == 0.)
+          continue;
+        const Vec3 c = wall.closest_point(x[i]);
         const double d  = norm(c - x[i]);
         const double overlap = r[i] - d;
         if (overlap <= 0. || d == 0.)

@@ -129,25 +129,19 @@ TEST(Coupled, InterfaceEnergyErrorFallsWithTheFeStep)
 
 TEST(Coupled, InterfaceEnergyErrorIsSmallUnderACyclicLoad)
 {
-  // The column under a static 2 kPa (ramped in over 10 ms) and three cycles of a 25 Hz
-  // haversine of 8 kPa on top: 2 to 10 kPa, as a capping layer sees passing axles on top of
-  // the track's dead weight, so the grains never leave the FE faces. The load's net work
+  // The column under three cycles of a 25 Hz haversine, 0 to 10 kPa and back: each cycle
+  // unloads it, so the lattice lifts off the floor and lands again. The load's net work
   // returns to nearly 0 each cycle, so the scale is its gross work Σ |ΔW| over the FE steps.
-  // Issue 7: the interface energy error E_int below 1 % of it (measured 6.1e-4), and falling
-  // with Δt_F (2e-4 s, N = 11 against 1e-4 s, N = 6; measured 9.7 x). Unloaded to 0 the grains
-  // lift off and hit the faces again: that needs an FE step that resolves the contact time
-  // (docs/coupling.md, "Impacts").
+  // Issue 7: the interface energy error E_int below 1 % of it (measured 7.9e-4), and falling
+  // with Δt_F (2e-4 s, N = 11 against 1e-4 s, N = 6; measured 9.7 x).
   coupling::CoupledParameters p = column("coupled_test_cyclic_np" + std::to_string(n_ranks()));
-  p.solid.surface_loads[0].pressure = 2e3;
-  fem::SurfaceLoad cyclic           = p.solid.surface_loads[0];
-  cyclic.pressure                   = 8e3;
-  cyclic.history.kind               = fem::LoadHistory::Kind::haversine;
-  cyclic.history.frequency          = 25.;
-  p.solid.surface_loads.push_back(cyclic);
-  p.end_time = 3. / cyclic.history.frequency;
+  fem::LoadHistory &history     = p.solid.surface_loads[0].history;
+  history.kind                  = fem::LoadHistory::Kind::haversine;
+  history.frequency             = 25.;
+  p.end_time                    = 3. / history.frequency;
   std::ostringstream            log;
   const coupling::CoupledResult coarse = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
-  p.solid.time_step                    = 1e-4;
+  p.solid.time_step = 1e-4;
   p.output_directory += "_fine";
   const coupling::CoupledResult fine = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
 
@@ -168,20 +162,20 @@ TEST(Coupled, RigidTranslationChangesNoContactForceAndDoesNoInterfaceWork)
 {
   // The patch test of the coupling (issue 7, verification.md's coupling invariants). The
   // column floats in z: rollers on its sides, its base free, squeezed between the surface
-  // load and an equal traction on the base, both ramped to 10 kPa over 10 ms. Its DEM zone spans
-  // the width: floor and roof are FE faces, the sides rigid walls the grains slide along
-  // (frictionless). Run it at rest, and again with all of it, FE and grains, moving at
-  // 0.05 m/s in z from the start. A rigid translation must be invisible to the physics: the
-  // grains' loads on the FE, every contact (their elastic energy) and the interface energy
-  // error E_int must be those of the run at rest.
+  // load and an equal traction on the base, both ramped to 10 kPa over 10 ms and held to
+  // 30 ms. The FE encloses its DEM zone (x, y in [0.05, 0.15] m, 5 x 5 x 5 spheres) on all six
+  // faces. Run it at rest, and again with all of it, FE and grains, moving at 0.05 m/s in z
+  // from the start (1.5 mm by the end, several hundred times the contacts' overlaps). A rigid
+  // translation must be invisible to the physics: the grains' loads on the FE, every contact
+  // (their elastic energy) and the interface energy error E_int must be those at rest.
   // - No damping that acts on absolute velocity: no Rayleigh α, no local damping.
   // - No contact dashpots either (restitution 1). The lattice's lateral contacts sit at zero
-  //   overlap, so a dashpot force switches on and off with round-off in their distance: a
-  //   shift of 5 nm then changes the floor load by 1 %.
-  // - 5 ms, half the ramp: the undamped lattice is chaotic. The difference grows from
-  //   round-off, about 100 x per 5 ms (2e-11 at 5 ms, 1e-9 at 10 ms, 7e-8 at 15 ms).
+  //   overlap, so a dashpot force switches on and off with round-off in their distance: with
+  //   restitution 0.5 the roof load differs by 1.4 % (a 5 nm shift already changes loads by
+  //   1 %). That is the lattice's knife edge, not the coupling.
   coupling::CoupledParameters p = column("coupled_test_rigid_np" + std::to_string(n_ranks()));
   fem::ElasticSolidParameters &s = p.solid;
+  s.domain.dem_zone              = fem::Box3{{{0.05, 0.05, -0.2}}, {{0.15, 0.15, -0.1}}};
   for (fem::Layer &l : s.domain.layers)
     l.material.rayleigh_alpha = 0.;
   s.face_conditions[4] = fem::FaceCondition::free;
@@ -192,7 +186,7 @@ TEST(Coupled, RigidTranslationChangesNoContactForceAndDoesNoInterfaceWork)
   s.boundary_tractions = {base};
   p.local_damping      = 0.;
   p.restitution        = 1.;
-  p.end_time           = 0.005;
+  p.end_time           = 0.03;
   std::ostringstream            log;
   const coupling::CoupledResult rest = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
   p.initial_velocity                 = {{0., 0., 0.05}};
@@ -200,11 +194,11 @@ TEST(Coupled, RigidTranslationChangesNoContactForceAndDoesNoInterfaceWork)
   const coupling::CoupledResult moving = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
 
   // Contact forces: the grains' load on the floor and the roof, and the elastic energy of all
-  // contacts. The positions carry a shift of 0.25 mm, 100 x the overlaps; round-off only, 1e-8.
+  // contacts. Round-off only (measured 5e-12 to 4e-11); 1e-8.
   auto relative = [](const double a, const double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); };
   const double floor = relative(moving.floor_force, rest.floor_force), roof = relative(moving.roof_force, rest.roof_force);
   const double elastic = relative(moving.dem_elastic_energy, rest.dem_elastic_energy);
-  EXPECT_GT(std::abs(rest.floor_force), 0.25 * 10e3 * 0.04); // the zone carries the load
+  EXPECT_GT(std::abs(rest.floor_force), 0.5 * 10e3 * 0.01); // the zone carries its share of the load
   EXPECT_LT(floor, 1e-8);
   EXPECT_LT(roof, 1e-8);
   EXPECT_LT(elastic, 1e-8);
@@ -212,13 +206,19 @@ TEST(Coupled, RigidTranslationChangesNoContactForceAndDoesNoInterfaceWork)
   // so E_int stays; its change within 1e-8 of the external work (issue 7).
   const double work = std::abs(moving.interface_energy_error - rest.interface_energy_error) / rest.surface_load_work;
   EXPECT_LT(work, 1e-8);
+  // The DEM's own energy balance, undamped: an enclosed zone ran away here before contacts
+  // with deformable triangles were chosen by their closest points (Simulation::
+  // choose_face_contacts); 1e-6 of the load's work.
+  const double dem_balance = std::abs(rest.dem_energy_balance_error) / rest.surface_load_work;
+  EXPECT_LT(dem_balance, 1e-6);
   // And the zone moved as a whole: the floor's mean settlement is the rest run's minus v t.
   const double shift = relative(rest.floor_settlement - moving.floor_settlement, 0.05 * p.end_time);
   EXPECT_LT(shift, 1e-8);
   report("coupling.rigid: moving at 0.05 m/s vs at rest: floor load %.6g N (rel. diff %.1e), roof %.1e, contact "
-         "energy %.1e (< 1e-8); E_int change %.1e of the load's work %.3g J (< 1e-8); floor moved v t to %.1e -> %s\n",
-         rest.floor_force, floor, roof, elastic, work, rest.surface_load_work, shift,
-         verdict(floor < 1e-8 && roof < 1e-8 && elastic < 1e-8 && work < 1e-8 && shift < 1e-8));
+         "energy %.1e (< 1e-8); E_int change %.1e of the load's work %.3g J (< 1e-8); floor moved v t to %.1e; DEM "
+         "energy balance %.1e of the load's work (< 1e-6) -> %s\n",
+         rest.floor_force, floor, roof, elastic, work, rest.surface_load_work, shift, dem_balance,
+         verdict(floor < 1e-8 && roof < 1e-8 && elastic < 1e-8 && work < 1e-8 && shift < 1e-8 && dem_balance < 1e-6));
 }
 
 TEST(Coupled, EquivalentContinuumGivesTheSameSurfaceSettlement)

@@ -111,3 +111,42 @@ TEST(DeformableWall, ASphereOverASharedEdgeOrCornerTouchesOnce)
     EXPECT_LT(rel(sim.contacts()[0].overlap, weight / 1e5), 1e-6);
   }
 }
+
+TEST(DeformableWall, ASphereOverAFoldedEdgeTouchesOnce)
+{
+  // Two unit squares (two triangles each) meeting along the line x = 1, folded there by ±1°:
+  // the FE faces of a cavity wall that bends. A sphere settling on the fold line must carry
+  // its weight through one contact, with the overlap m g / k_n. Face contacts only, one per
+  // point, failed both ways: over a convex fold the centre projects into neither face (the
+  // sphere fell in), over a concave one into both at two points (two springs). Switching
+  // between those made and lost energy; in a coupled zone the FE encloses it ran away.
+  for (const double fold : {1., -1.}) // degrees; +: the faces rise away from the line (a valley)
+  {
+    const double rise = std::tan(fold * M_PI / 180.);
+    Simulation sim(ContactModel::linear(linear_spring(1e5, 5e4, 0.3, 0.3), linear_spring(1e5, 5e4, 0.3, 0.3)),
+                   settings(2e-6, {0., 0., -9.81}));
+    const Vec3 q[3][2] = {{{0., 0., rise}, {0., 1., rise}}, {{1., 0., 0.}, {1., 1., 0.}}, {{2., 0., rise}, {2., 1., rise}}};
+    for (int s = 0; s < 2; ++s)
+    {
+      sim.walls().push_back(Wall::deformable_triangle(q[s][0], q[s + 1][0], q[s + 1][1]));
+      sim.walls().push_back(Wall::deformable_triangle(q[s][0], q[s + 1][1], q[s][1]));
+    }
+    const double r = 0.01, rho = 2650., weight = sphere_mass(r, rho) * 9.81;
+    sim.spheres().add(0, {1., 0.5, r - 1e-6}, r, rho);
+    sim.setup();
+    sim.run_steps(100000); // settles (restitution 0.3, friction holds it on a 1° slope)
+    Vec3 total;
+    for (const Wall &w : sim.walls())
+      total += w.force;
+    std::printf("deformable wall: fold %+.0f deg: %zu contact(s), wall force %.6g N, weight %.6g N, overlap / (m g / k) "
+                "= %.6f\n",
+                fold, sim.contacts().size(), -total.z, weight,
+                sim.contacts().empty() ? 0. : sim.contacts()[0].overlap / (weight / 1e5));
+    ASSERT_EQ(sim.contacts().size(), 1u);
+    // In the valley the one contact is tilted by 1° and its tangential spring holds the sphere
+    // on the slope; that oscillation decays slowly (1.6e-6 of the weight after 0.2 s): 1e-5.
+    EXPECT_LT(rel(-total.z, weight), 1e-5);
+    // The one contact's normal is tilted by at most 1°: overlap within 2e-4 of m g / k_n.
+    EXPECT_LT(rel(sim.contacts()[0].overlap, weight / 1e5), 2e-4);
+  }
+}
