@@ -1,14 +1,17 @@
 #!/usr/bin/env bash
-# Cost split of a coupled run (issue 7: the exchange must cost <= 5 % of the DEM time): the
-# coupled column of examples/coupled_column/ with 4000 spheres (r = 5 mm, 31 DEM steps per FE
-# step) for 30 ms, one thread. Prints the DEM, FE and exchange wall times and a RESULT line.
+# Cost of a coupled run (issue 7): the coupled column of examples/coupled_column/ with 4000
+# spheres (r = 5 mm, 31 DEM steps per FE step) for 30 ms, one thread.
+#  1. The split: the exchange must cost <= 5 % of the DEM time.
+#  2. The overhead (bench/coupled_overhead.cc): the coupled run must not cost more than 10 %
+#     over DEM alone (the same lattice in a rigid box) plus FE alone (the same FE domain).
+# Prints the times and two RESULT lines.
 #   bench/coupled_split.sh   (BUILD_DIR=build; RADIUS=0.005 to change the grain size)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
-if [[ ! -x $build/apps/interlock ]]; then
+if [[ ! -x $build/apps/interlock || ! -x $build/bench/coupled_overhead_bench ]]; then
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
-  cmake --build "$build" --target interlock -j2
+  cmake --build "$build" --target interlock coupled_overhead_bench -j2
 fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -22,3 +25,5 @@ line=$(grep "time:" "$work/out/summary.txt")
 dem=$(sed -E 's/.*DEM ([0-9.e+-]+) s.*/\1/' <<< "$line")
 exchange=$(sed -E 's/.*exchange ([0-9.e+-]+) s.*/\1/' <<< "$line")
 python3 -c "print(f'RESULT coupled exchange / DEM time = {$exchange / $dem * 100:.2f} % (target <= 5 %)')"
+OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 "$build/bench/coupled_overhead_bench" \
+  "$root/examples/coupled_column/column.prm" "${RADIUS:-0.005}" 0.03

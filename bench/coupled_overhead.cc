@@ -1,0 +1,131 @@
+// Timing driver for bench/coupled_split.sh (issue 7: a coupled run must not be slower than
+// DEM alone plus FE alone by more than 10 %). Not a test.
+//
+//   coupled_overhead_bench COLUMN.prm [radius=0.005] [end_time=0.03]
+//
+// 1. The coupled column (examples/coupled_column/column.prm with the given sphere radius):
+//    the time of its step loop, DEM + FE + exchange, as run_coupled_scenario() reports it.
+// 2. DEM alone: the same lattice, contact law, damping and DEM step in a closed box of rigid
+//    walls, the spheres 0.1 % larger so that every lattice contact is active (the coupled
+//    lattice is loaded), for the same number of DEM steps, fused in one run_steps() (and, for
+//    comparison, one step per call, as the coupled run makes them).
+// 3. FE alone: the same FE domain and load, the same number of Newmark steps, no DEM.
+// Best of two runs each. One thread, one rank.
+
+#include <coupling/coupled_scenario.h>
+#include <dem/contact_laws.h>
+#include <dem/simulation.h>
+#include <dem/wall.h>
+#include <fem/elastic_solid.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+using namespace interlock;
+
+namespace
+{
+  using Clock = std::chrono::steady_clock;
+  double seconds_since(const Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+  // @p per_call DEM steps per run_steps() call (the coupled run makes one per call).
+  double dem_alone(const coupling::CoupledParameters &p, const double dt, const std::uint64_t steps,
+                   const std::uint64_t per_call)
+  {
+    dem::LinearSpring law;
+    law.normal_stiffness     = p.normal_stiffness;
+    law.tangential_stiffness = p.tangential_stiffness;
+    law.friction             = p.friction;
+    law.damping              = 2. * dem::linear_damping_ratio(p.restitution);
+    dem::LinearSpring wall   = law;
+    wall.friction            = p.wall_friction;
+    dem::SimulationSettings settings;
+    settings.gravity       = {0., 0., 0.};
+    settings.local_damping = p.local_damping;
+    settings.time_step     = dt;
+    dem::Simulation  sim(dem::ContactModel::linear(law, wall), settings);
+    const fem::Box3 &zone = *p.solid.domain.dem_zone;
+    const double     d    = 2. * p.sphere_radius;
+    const auto n = [&](const unsigned int axis) {
+      return static_cast<unsigned int>(std::lround((zone.upper[axis] - zone.lower[axis]) / d));
+    };
+    for (unsigned int k = 0; k < n(2); ++k)
+      for (unsigned int j = 0; j < n(1); ++j)
+        for (unsigned int i = 0; i < n(0); ++i)
+          sim.spheres().add(sim.spheres().size(),
+                            {zone.lower[0] + (i + 0.5) * d, zone.lower[1] + (j + 0.5) * d, zone.lower[2] + (k + 0.5) * d},
+                            1.001 * p.sphere_radius, p.density);
+    for (const dem::Wall &w : dem::box_walls({zone.lower[0], zone.lower[1], zone.lower[2]},
+                                             {zone.upper[0], zone.upper[1], zone.upper[2]}))
+      sim.walls().push_back(w);
+    sim.setup();
+    const Clock::time_point t0 = Clock::now();
+    for (std::uint64_t done = 0; done < steps; done += per_call)
+      sim.run_steps(std::min(per_call, steps - done));
+    return seconds_since(t0);
+  }
+
+  double fe_alone(const coupling::CoupledParameters &p, const unsigned int steps)
+  {
+    fem::ElasticSolid solid(p.solid, MPI_COMM_SELF);
+    solid.setup();
+    // Timed from the first step, which builds the effective matrix and its AMG, as in the
+    // coupled run's FE time.
+    const Clock::time_point t0 = Clock::now();
+    for (unsigned int n = 0; n < steps; ++n)
+      solid.advance();
+    return seconds_since(t0);
+  }
+} // namespace
+
+int main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  if (argc < 2)
+  {
+    std::fprintf(stderr, "usage: coupled_overhead_bench COLUMN.prm [radius=0.005] [end_time=0.03]\n");
+    return 2;
+  }
+  dealii::ParameterHandler prm;
+  coupling::CoupledParameters::declare(prm);
+  prm.parse_input(argv[1], "", /*skip_undefined=*/true);
+  coupling::CoupledParameters p;
+  p.parse(prm);
+  p.sphere_radius    = argc > 2 ? std::atof(argv[2]) : 0.005;
+  p.end_time         = argc > 3 ? std::atof(argv[3]) : 0.03;
+  p.vtu_interval     = 0.;
+  p.monitor_interval = 1000000;
+  p.output_directory = (std::filesystem::temp_directory_path() / "interlock_coupled_overhead").string();
+
+  double coupled = 1e300, dem = 1e300, dem_single = 1e300, fe = 1e300;
+  coupling::CoupledResult r;
+  for (int repeat = 0; repeat < 2; ++repeat)
+  {
+    std::ostringstream log;
+    r       = coupling::run_coupled_scenario(p, MPI_COMM_SELF, "", log);
+    coupled = std::min(coupled, r.dem_seconds + r.fe_seconds + r.exchange_seconds);
+    const std::uint64_t steps = std::uint64_t(r.fe_steps) * r.sub_steps;
+    dem        = std::min(dem, dem_alone(p, r.dem_time_step, steps, steps));
+    dem_single = std::min(dem_single, dem_alone(p, r.dem_time_step, steps, 1));
+    fe      = std::min(fe, fe_alone(p, r.fe_steps));
+  }
+  std::filesystem::remove_all(p.output_directory);
+  std::printf("coupled column: %llu spheres, %u FE steps x %u DEM steps, %llu FE dofs\n",
+              static_cast<unsigned long long>(r.n_spheres), r.fe_steps, r.sub_steps,
+              static_cast<unsigned long long>(r.n_fe_dofs));
+  std::printf("coupled step loop %.3f s (DEM %.3f, FE %.3f, exchange %.3f); DEM alone %.3f s (%.3f s one step per "
+              "call), FE alone %.3f s\n",
+              coupled, r.dem_seconds, r.fe_seconds, r.exchange_seconds, dem, dem_single, fe);
+  std::printf("RESULT coupled / (DEM alone + FE alone) = %.3f (target <= 1.10); exchange / DEM = %.2f %%\n",
+              coupled / (dem + fe), 100. * r.exchange_seconds / r.dem_seconds);
+  return 0;
+}
