@@ -925,7 +925,7 @@ namespace interlock::dem
     ++n_rebuilds_;
   }
 
-    unsigned int Simulation::choose_face_contacts(const std::size_t i, std::uint32_t (&chosen)[8]) const
+  unsigned int Simulation::choose_face_contacts(const std::size_t i, std::uint32_t (&chosen)[8]) const
   {
     constexpr unsigned int capacity = 16;
     constexpr double       cos_merge = 0.8660254037844386; // cos 30°

@@ -81,19 +81,6 @@ namespace interlock::dem
     return {{w[0] / sum, w[1] / sum, w[2] / sum}};
   }
 
-  bool Wall::face_point(const Vec3 &p, Vec3 &c) const
-  {
-    const Vec3   v0 = vertices_[1] - vertices_[0], v1 = vertices_[2] - vertices_[0];
-    const Vec3   v2 = p - vertices_[0];
-    const double d00 = dot(v0, v0), d01 = dot(v0, v1), d11 = dot(v1, v1);
-    const double d20 = dot(v2, v0), d21 = dot(v2, v1);
-    const double inv = 1. / (d00 * d11 - d01 * d01);
-    const double s = (d11 * d20 - d01 * d21) * inv, t = (d00 * d21 - d01 * d20) * inv;
-    c = vertices_[0] + s * v0 + t * v1;
-    constexpr double tol = 1e-12;
-    return s >= -tol && t >= -tol && s + t <= 1. + tol;
-  }
-
   void Wall::move_vertices(const double dt)
   {
     set_vertices(vertices_[0] + dt * vertex_velocity[0], vertices_[1] + dt * vertex_velocity[1],

@@ -53,15 +53,6 @@ namespace interlock::dem
      */
     std::array<double, 3> barycentric_weights(const Vec3 &p) const;
 
-    /**
-     * Deformable triangle: the projection @p c of @p p onto the plane, and whether it lies in
-     * the triangle (edges included). Contacts of spheres with deformable triangles are face
-     * contacts only: the triangles tile FE faces of a cavity, whose edges are flat or concave
-     * seen from the grains, so an edge or corner contact would only double a face contact of
-     * the neighbour (the time loop also keeps one of several equal points on a shared edge).
-     */
-    bool face_point(const Vec3 &p, Vec3 &c) const;
-
     /** The wall's velocity at the point @p p (m/s): uniform, or interpolated on a deformable triangle. */
     Vec3 velocity_at(const Vec3 &p) const
     {
