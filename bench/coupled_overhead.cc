@@ -13,7 +13,6 @@
 // Best of two runs each. One thread, one rank.
 
 #include <coupling/coupled_scenario.h>
-#include <dem/contact_laws.h>
 #include <dem/simulation.h>
 #include <dem/wall.h>
 #include <fem/elastic_solid.h>
@@ -22,6 +21,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <algorithm>
+#include <memory>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -41,36 +41,17 @@ namespace
   double dem_alone(const coupling::CoupledParameters &p, const double dt, const std::uint64_t steps,
                    const std::uint64_t per_call)
   {
-    dem::LinearSpring law;
-    law.normal_stiffness     = p.normal_stiffness;
-    law.tangential_stiffness = p.tangential_stiffness;
-    law.friction             = p.friction;
-    law.damping              = 2. * dem::linear_damping_ratio(p.restitution);
-    dem::LinearSpring wall   = law;
-    wall.friction            = p.wall_friction;
-    dem::SimulationSettings settings;
-    settings.gravity       = {0., 0., 0.};
-    settings.local_damping = p.local_damping;
-    settings.time_step     = dt;
-    dem::Simulation  sim(dem::ContactModel::linear(law, wall), settings);
-    const fem::Box3 &zone = *p.solid.domain.dem_zone;
-    const double     d    = 2. * p.sphere_radius;
-    const auto n = [&](const unsigned int axis) {
-      return static_cast<unsigned int>(std::lround((zone.upper[axis] - zone.lower[axis]) / d));
-    };
-    for (unsigned int k = 0; k < n(2); ++k)
-      for (unsigned int j = 0; j < n(1); ++j)
-        for (unsigned int i = 0; i < n(0); ++i)
-          sim.spheres().add(sim.spheres().size(),
-                            {zone.lower[0] + (i + 0.5) * d, zone.lower[1] + (j + 0.5) * d, zone.lower[2] + (k + 0.5) * d},
-                            1.001 * p.sphere_radius, p.density);
+    // The coupled run's DEM (coupling::make_zone_dem) in a box of rigid walls.
+    const std::unique_ptr<dem::Simulation> sim = coupling::make_zone_dem(p, 1.001);
+    const fem::Box3                       &zone = *p.solid.domain.dem_zone;
     for (const dem::Wall &w : dem::box_walls({zone.lower[0], zone.lower[1], zone.lower[2]},
                                              {zone.upper[0], zone.upper[1], zone.upper[2]}))
-      sim.walls().push_back(w);
-    sim.setup();
+      sim->walls().push_back(w);
+    sim->setup();
+    sim->set_time_step(dt);
     const Clock::time_point t0 = Clock::now();
     for (std::uint64_t done = 0; done < steps; done += per_call)
-      sim.run_steps(std::min(per_call, steps - done));
+      sim->run_steps(std::min(per_call, steps - done));
     return seconds_since(t0);
   }
 

@@ -244,6 +244,37 @@ namespace interlock::coupling
     lattice_count(z.upper[2] - z.lower[2], d, 'z');
   }
 
+  std::unique_ptr<dem::Simulation> make_zone_dem(const CoupledParameters &p, const double radius_scale)
+  {
+    dem::LinearSpring sphere_law, wall_law;
+    sphere_law.normal_stiffness     = p.normal_stiffness;
+    sphere_law.tangential_stiffness = p.tangential_stiffness;
+    sphere_law.friction             = p.friction;
+    sphere_law.damping              = 2. * dem::linear_damping_ratio(p.restitution);
+    wall_law                        = sphere_law;
+    wall_law.friction               = p.wall_friction;
+    dem::SimulationSettings settings;
+    settings.gravity          = {0., 0., -p.solid.gravity};
+    settings.local_damping    = p.local_damping;
+    settings.time_step_safety = p.time_step_safety;
+    settings.time_step        = 1e-300; // the caller sets it, once the critical step is known
+    auto sim = std::make_unique<dem::Simulation>(dem::ContactModel::linear(sphere_law, wall_law), settings);
+
+    const fem::Box3   &zone = *p.solid.domain.dem_zone;
+    const double       d    = 2. * p.sphere_radius;
+    const unsigned int nx   = lattice_count(zone.upper[0] - zone.lower[0], d, 'x');
+    const unsigned int ny   = lattice_count(zone.upper[1] - zone.lower[1], d, 'y');
+    const unsigned int nz   = lattice_count(zone.upper[2] - zone.lower[2], d, 'z');
+    const dem::Vec3    v{p.initial_velocity[0], p.initial_velocity[1], p.initial_velocity[2]};
+    for (unsigned int k = 0; k < nz; ++k)
+      for (unsigned int j = 0; j < ny; ++j)
+        for (unsigned int i = 0; i < nx; ++i)
+          sim->spheres().add(sim->spheres().size(),
+                             {zone.lower[0] + (i + 0.5) * d, zone.lower[1] + (j + 0.5) * d, zone.lower[2] + (k + 0.5) * d},
+                             radius_scale * p.sphere_radius, p.density, v);
+    return sim;
+  }
+
   CoupledResult run_coupled_scenario(const CoupledParameters &p, const MPI_Comm comm,
                                      const std::string &used_parameters, std::ostream &out)
   {
@@ -332,33 +363,8 @@ namespace interlock::coupling
       if (root)
         try
       {
-        dem::LinearSpring sphere_law, wall_law;
-        sphere_law.normal_stiffness     = p.normal_stiffness;
-        sphere_law.tangential_stiffness = p.tangential_stiffness;
-        sphere_law.friction             = p.friction;
-        sphere_law.damping              = 2. * dem::linear_damping_ratio(p.restitution);
-        wall_law                        = sphere_law;
-        wall_law.friction               = p.wall_friction;
-        dem::SimulationSettings settings;
-        settings.gravity          = {0., 0., -p.solid.gravity};
-        settings.local_damping    = p.local_damping;
-        settings.time_step_safety = p.time_step_safety;
-        settings.time_step        = 1e-300; // replaced below, once the critical step is known
-        sim = std::make_unique<dem::Simulation>(dem::ContactModel::linear(sphere_law, wall_law), settings);
-
-        const double       r = p.sphere_radius, d = 2. * r;
-        const unsigned int nx = lattice_count(zone.upper[0] - zone.lower[0], d, 'x');
-        const unsigned int ny = lattice_count(zone.upper[1] - zone.lower[1], d, 'y');
-        const unsigned int nz = lattice_count(zone.upper[2] - zone.lower[2], d, 'z');
-        for (unsigned int k = 0; k < nz; ++k)
-          for (unsigned int j = 0; j < ny; ++j)
-            for (unsigned int i = 0; i < nx; ++i)
-              sim->spheres().add(sim->spheres().size(),
-                                 {zone.lower[0] + (i + 0.5) * d, zone.lower[1] + (j + 0.5) * d, zone.lower[2] + (k + 0.5) * d},
-                                 r, p.density);
+        sim       = make_zone_dem(p);
         n_spheres = sim->spheres().size();
-        for (dem::Vec3 &v : sim->spheres().velocity)
-          v = {p.initial_velocity[0], p.initial_velocity[1], p.initial_velocity[2]};
 
         const dem::Vec3         lo{zone.lower[0], zone.lower[1], zone.lower[2]}, hi{zone.upper[0], zone.upper[1], zone.upper[2]};
         const std::vector<dem::Wall> box_walls = dem::box_walls(lo, hi); // -x, +x, -y, +y, -z, +z
@@ -552,16 +558,12 @@ namespace interlock::coupling
 
       const ExchangeMonitors &m = interface.monitors();
       {
-        std::array<double, 3> energies{};
+        std::array<double, 2> energies{};
         if (root)
-        {
-          const dem::EnergyBalance &e = sim->energies();
-          energies = {{e.elastic, e.dissipated_friction + e.dissipated_viscous, sim->energy_balance_error()}};
-        }
-        MPI_Bcast(energies.data(), 3, MPI_DOUBLE, 0, comm);
+          energies = {{sim->energies().elastic, sim->energy_balance_error()}};
+        MPI_Bcast(energies.data(), 2, MPI_DOUBLE, 0, comm);
         result.dem_elastic_energy       = energies[0];
-        result.dem_dissipated_energy    = energies[1];
-        result.dem_energy_balance_error = energies[2];
+        result.dem_energy_balance_error = energies[1];
       }
       result.dem_wall_force         = m.dem_wall_force;
       result.fe_interface_work      = m.fe_work;

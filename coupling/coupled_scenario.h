@@ -12,9 +12,15 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <memory>
 #include <ostream>
 #include <string>
 #include <vector>
+
+namespace interlock::dem
+{
+  class Simulation;
+}
 
 namespace interlock::coupling
 {
@@ -100,11 +106,8 @@ namespace interlock::coupling
     double floor_settlement = 0., roof_settlement = 0., surface_settlement = 0.;
     /** At the end: the grains' force on the floor and on the roof, z, N (time-averaged over the last step). */
     double floor_force = 0., roof_force = 0.;
-    /**
-     * At the end, of the DEM: elastic energy of the contacts, and the energy dissipated by
-     * friction and contact dashpots since the start (J). Both depend on relative motion only.
-     */
-    double dem_elastic_energy = 0., dem_dissipated_energy = 0.;
+    /** At the end: the elastic energy of the DEM's contacts (J); it depends on relative motion only. */
+    double dem_elastic_energy = 0.;
     /**
      * The DEM's own energy balance at the end (dem::Simulation::energy_balance_error(), J): its
      * kinetic, elastic and dissipated energy against the work of its walls. It is the DEM
@@ -118,6 +121,13 @@ namespace interlock::coupling
     /** Wall times, s: DEM sub-steps, FE steps, the exchange, the whole run. */
     double dem_seconds = 0., fe_seconds = 0., exchange_seconds = 0., total_seconds = 0.;
   };
+
+  /**
+   * The DEM of the zone without its walls: the contact laws and settings of @p parameters and
+   * the simple cubic lattice filling Mesh/DEM zone, spheres of @p radius_scale × Sphere radius
+   * moving at Initial velocity. The caller adds the walls and sets the time step.
+   */
+  std::unique_ptr<dem::Simulation> make_zone_dem(const CoupledParameters &parameters, double radius_scale = 1.);
 
   /**
    * Run the coupled scenario: FE setup, the DEM zone (lattice, rigid frictionless-or-not walls on

@@ -925,7 +925,8 @@ namespace interlock::dem
     ++n_rebuilds_;
   }
 
-  unsigned int Simulation::choose_face_contacts(const std::size_t i, std::uint32_t (&chosen)[8]) const
+  unsigned int Simulation::choose_face_contacts(const std::size_t i, std::uint32_t (&chosen)[8],
+                                                Vec3 (&chosen_point)[8]) const
   {
     constexpr unsigned int capacity = 16;
     constexpr double       cos_merge = 0.8660254037844386; // cos 30°
@@ -933,14 +934,15 @@ namespace interlock::dem
     const double           r = spheres_.radius[i];
     std::uint32_t          candidate[capacity];
     double                 distance_sq[capacity];
-    Vec3                   normal[capacity];
+    Vec3                   normal[capacity], point[capacity];
     unsigned int           n = 0;
     for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1] && n < capacity; ++k)
     {
       const Wall &wall = walls_[wall_index_[k]];
       if (!wall.deformable())
         continue;
-      const Vec3   dx   = wall.closest_point(x) - x;
+      const Vec3   c    = wall.closest_point(x);
+      const Vec3   dx   = c - x;
       const double d_sq = norm_square(dx);
       if (d_sq >= r * r || d_sq == 0.)
         continue;
@@ -953,10 +955,12 @@ namespace interlock::dem
         candidate[j]   = candidate[j - 1];
         distance_sq[j] = distance_sq[j - 1];
         normal[j]      = normal[j - 1];
+        point[j]       = point[j - 1];
       }
       candidate[j]   = k;
       distance_sq[j] = d_sq;
       normal[j]      = (1. / std::sqrt(d_sq)) * dx;
+      point[j]       = c;
     }
     unsigned int n_chosen = 0;
     Vec3         chosen_normal[8];
@@ -968,6 +972,7 @@ namespace interlock::dem
       if (distinct)
       {
         chosen[n_chosen]          = candidate[q];
+        chosen_point[n_chosen]    = point[q];
         chosen_normal[n_chosen++] = normal[q];
       }
     }
@@ -1123,16 +1128,33 @@ namespace interlock::dem
       // and continuously as it moves across (a face, the shared edge on a convex fold, the
       // nearer face on a concave one); in a corner of the cavity (90°) it touches each face.
       std::uint32_t face_contact[8];
+      Vec3          face_contact_point[8];
       unsigned int  n_face_contacts = 0;
       if (has_deformable_walls)
-        n_face_contacts = choose_face_contacts(static_cast<std::size_t>(i), face_contact);
+        n_face_contacts = choose_face_contacts(static_cast<std::size_t>(i), face_contact, face_contact_point);
       for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
       {
         const Wall &wall     = walls_[wall_index_[k]];
-        const Vec3  c        = wall.closest_point(x[i]);
-        bool        touching = !wall.deformable();
-        for (unsigned int q = 0; !touching && q < n_face_contacts; ++q)
-          touching = face_contact[q] == k;
+        bool        touching = true;
+        Vec3        c;
+        if (!wall.deformable())
+          c = wall.closest_point(x[i]);
+        else
+        {
+          unsigned int q = 0;
+          while (q < n_face_contacts && face_contact[q] != k)
+            ++q;
+          touching = q < n_face_contacts;
+          if (touching)
+            c = face_contact_point[q]; // its closest point, from choose_face_contacts()
+          else if (norm_square(wall_force_[k]) > 0.)
+            c = wall.closest_point(x[i]); // for the contact that just opened
+          else
+          {
+            wall_xi_[k] = {};
+            continue;
+          }
+        }
         const Vec3   dx   = c - x[i];
         const double d_sq = norm_square(dx);
         if (!touching || d_sq >= r[i] * r[i] || d_sq == 0.)

@@ -277,11 +277,12 @@ namespace interlock::dem
     };
     /**
      * The deformable triangles sphere @p i touches, into @p chosen (indices into its wall
-     * candidates): each triangle's closest point, nearest first, one dropped when its normal
-     * lies within 30° of a nearer one's (a flat or slightly folded surface is touched once,
-     * continuously; a corner of the cavity once per face). Returns their number (<= 8).
+     * candidates) and their closest points into @p chosen_point: each triangle's closest point,
+     * nearest first, one dropped when its normal lies within 30° of a nearer one's (a flat or
+     * slightly folded surface is touched once, continuously; a corner of the cavity once per
+     * face). Returns their number (<= 8).
      */
-    unsigned int choose_face_contacts(std::size_t i, std::uint32_t (&chosen)[8]) const;
+    unsigned int choose_face_contacts(std::size_t i, std::uint32_t (&chosen)[8], Vec3 (&chosen_point)[8]) const;
     template <typename Law>
     void compute_forces(const std::vector<Law> &sphere_laws, const std::vector<Law> &wall_laws,
                         Kick kick);
