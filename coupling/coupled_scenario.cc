@@ -128,6 +128,13 @@ namespace interlock::coupling
                         "DEM steps per FE step, N = Delta t_F / Delta t_D; 0 chooses the smallest N "
                         "that keeps Delta t_D within DEM zone/Time step safety x the critical step.");
       prm.declare_entry("End time", "0.1", Double(), "Simulated time (s).");
+      prm.declare_entry("Settling time", "0", Double(),
+                        "Settling under self-weight before the loads (s): the run starts at t = -this "
+                        "(whole FE steps); gravity (FE domain/Load/Gravity) ramps from 0 to g on the FE "
+                        "and the grains over its first half and the coupled system comes to rest by "
+                        "t = 0, when the surface loads start. Needed (> 0) when Gravity > 0. Damping "
+                        "(Local damping, Rayleigh alpha) sets how still it gets; summary.txt reports "
+                        "the vertical balance at t = 0.");
       prm.declare_entry("Initial velocity", "0, 0, 0", dealii::Patterns::Anything(),
                         "A uniform velocity vx, vy, vz (m/s) of the FE domain and the grains at t = 0: a "
                         "rigid-body translation, the check that the exchange is frame-invariant. The FE "
@@ -173,6 +180,7 @@ namespace interlock::coupling
       boundary_id = prm.get_integer("Boundary id");
       sub_steps   = prm.get_integer("Sub-steps");
       end_time    = prm.get_double("End time");
+      settling_time = prm.get_double("Settling time");
       AssertThrow(parse_point(prm.get("Initial velocity"), initial_velocity),
                   dealii::ExcMessage(path + "Coupling/Initial velocity = '" + prm.get("Initial velocity") +
                                      "' is not 'vx, vy, vz' in m/s."));
@@ -220,10 +228,14 @@ namespace interlock::coupling
                 dealii::ExcMessage(dz + "Local damping = " + dem::fmt(local_damping) + ": must lie in [0, 1)."));
     AssertThrow(time_step_safety > 0. && time_step_safety <= 1.,
                 dealii::ExcMessage(dz + "Time step safety = " + dem::fmt(time_step_safety) + ": must lie in (0, 1]."));
-    AssertThrow(solid.gravity == 0.,
+    AssertThrow(std::isfinite(settling_time) && settling_time >= 0.,
+                dealii::ExcMessage(path + "Coupling/Settling time = " + dem::fmt(settling_time) + " s: must be >= 0."));
+    AssertThrow(solid.gravity == 0. || settling_time > 0.,
                 dealii::ExcMessage(path + "FE domain/Load/Gravity = " + dem::fmt(solid.gravity) +
-                                   " m/s^2: the coupled scenario runs without gravity for now (the geostatic "
-                                   "state of FE parts that rest on the DEM zone is not built yet). Set it to 0."));
+                                   " m/s^2 needs Coupling/Settling time > 0: the FE parts that rest on the DEM "
+                                   "zone have no geostatic state of their own, so both sides settle under gravity "
+                                   "together before the loads start (e.g. a few periods of the column's lowest "
+                                   "mode). Or set Gravity = 0."));
     AssertThrow(solid.lumped_mass,
                 dealii::ExcMessage(path + "FE domain/Time/Mass matrix = consistent: the coupled exchange moves each "
                                           "interface vertex with its FE nodal mass between FE steps, which is the FE's "
@@ -234,8 +246,9 @@ namespace interlock::coupling
     AssertThrow(conflict.empty(), dealii::ExcMessage(path + "Coupling/Initial velocity: " + conflict +
                                                      " (FE domain/Boundary conditions). Give it only components "
                                                      "those faces let the domain move in."));
-    AssertThrow(end_time / solid.time_step <= 1e7,
-                dealii::ExcMessage(path + "Coupling/End time / FE domain/Time/Time step exceeds 1e7 FE steps."));
+    AssertThrow((end_time + settling_time) / solid.time_step <= 1e7,
+                dealii::ExcMessage(path + "Coupling/(End time + Settling time) / FE domain/Time/Time step exceeds "
+                                          "1e7 FE steps."));
     AssertThrow(!output_directory.empty(), dealii::ExcMessage(path + "Output/Directory must not be empty."));
     const fem::Box3 &z = *solid.domain.dem_zone;
     const double     d = 2. * sphere_radius;
@@ -293,10 +306,24 @@ namespace interlock::coupling
       // --- FE ---------------------------------------------------------------------------
       fem::ElasticSolid solid(p.solid, comm);
       solid.setup();
+      const double       dt_fe          = p.solid.time_step;
+      const unsigned int settling_steps = p.settling_time > 0. ? static_cast<unsigned int>(std::ceil(p.settling_time / dt_fe - 1e-9)) : 0u;
+      const double       start_time     = -(settling_steps * dt_fe);
+      // Gravity's factor: a sin² ramp over the first half of settling, then 1.
+      const double ramp_time      = -0.5 * start_time;
+      auto         gravity_factor = [start_time, ramp_time](const double t) {
+        if (t >= start_time + ramp_time)
+          return 1.;
+        const double s = std::sin(0.5 * M_PI * std::max(t - start_time, 0.) / ramp_time);
+        return s * s;
+      };
+      solid.reset_state(start_time);
+      if (p.solid.gravity > 0.)
+        solid.set_gravity_factor(gravity_factor);
       if (p.initial_velocity != fem::Point3{{0., 0., 0.}})
         solid.add_uniform_velocity(p.initial_velocity);
       result.n_fe_dofs = solid.n_dofs();
-      const double dt_fe = p.solid.time_step;
+      result.fe_weight = solid.weight();
 
       std::unique_ptr<Interface> interface_owner;
       try
@@ -365,6 +392,10 @@ namespace interlock::coupling
       {
         sim       = make_zone_dem(p);
         n_spheres = sim->spheres().size();
+        if (p.solid.gravity > 0.)
+          sim->set_gravity({0., 0., -p.solid.gravity * gravity_factor(start_time)});
+        for (std::size_t i = 0; i < n_spheres; ++i)
+          result.dem_weight += sim->spheres().mass[i] * p.solid.gravity;
 
         const dem::Vec3         lo{zone.lower[0], zone.lower[1], zone.lower[2]}, hi{zone.upper[0], zone.upper[1], zone.upper[2]};
         const std::vector<dem::Wall> box_walls = dem::box_walls(lo, hi); // -x, +x, -y, +y, -z, +z
@@ -397,17 +428,18 @@ namespace interlock::coupling
       dem_error = dealii::Utilities::MPI::broadcast(comm, dem_error, 0);
       AssertThrow(dem_error.empty(), dealii::ExcMessage(dem_error));
       {
-        std::array<double, 4> shared{{steps[0], steps[1], steps[2], static_cast<double>(n_spheres)}};
-        MPI_Bcast(shared.data(), 4, MPI_DOUBLE, 0, comm);
-        steps     = {{shared[0], shared[1], shared[2]}};
-        n_spheres = static_cast<std::uint64_t>(shared[3]);
+        std::array<double, 5> shared{{steps[0], steps[1], steps[2], static_cast<double>(n_spheres), result.dem_weight}};
+        MPI_Bcast(shared.data(), 5, MPI_DOUBLE, 0, comm);
+        steps             = {{shared[0], shared[1], shared[2]}};
+        n_spheres         = static_cast<std::uint64_t>(shared[3]);
+        result.dem_weight = shared[4];
       }
       result.sub_steps              = static_cast<unsigned int>(steps[0]);
       result.dem_time_step          = steps[1];
       result.dem_critical_time_step = steps[2];
       result.fe_time_step           = dt_fe;
       result.n_spheres              = n_spheres;
-      result.fe_steps               = static_cast<unsigned int>(std::ceil(p.end_time / dt_fe - 1e-9));
+      result.fe_steps               = settling_steps + static_cast<unsigned int>(std::ceil(p.end_time / dt_fe - 1e-9));
 
       interface.initialise(sim.get());
 
@@ -417,7 +449,10 @@ namespace interlock::coupling
       MPI_Barrier(comm);
       std::unique_ptr<dem::VtuSeriesWriter> dem_writer;
       if (root)
+      {
         dem_writer = std::make_unique<dem::VtuSeriesWriter>((dir / "dem").string());
+        dem_writer->set_time_origin(start_time);
+      }
       std::vector<double>      snapshot_times;
       std::vector<std::string> fe_files, particle_files, wall_files;
       auto snapshot = [&](const double time) {
@@ -440,17 +475,34 @@ namespace interlock::coupling
           snapshot_times.push_back(time);
       };
 
+      // Vertical balance: the FE's supports that hold z, and the rigid zone walls on the
+      // grains (N, up +). Collective.
+      std::vector<unsigned int> supports;
+      for (unsigned int f = 0; f < 6; ++f)
+        if (p.solid.face_conditions[f] == fem::FaceCondition::fixed || p.solid.face_conditions[f] == fem::FaceCondition::roller)
+          supports.push_back(f);
+      auto support_z = [&]() { return supports.empty() ? 0. : solid.support_reaction(supports)[2]; };
+      auto rigid_wall_z = [&]() {
+        double z = 0.;
+        if (root)
+          for (std::size_t w = 0; w < rigid_faces.size(); ++w)
+            z -= sim->walls()[w].force.z;
+        MPI_Bcast(&z, 1, MPI_DOUBLE, 0, comm);
+        return z;
+      };
+
       std::ofstream csv;
       if (root)
       {
         csv.open(dir / "monitors.csv.incomplete");
         csv << "# Coupled DEM-FE run. Forces: z-sums over the interface (N, + up on the FE). Work (J) since the "
-               "start. E_int = fe_interface_work - dem_interface_work. Settlement -u_z (mm), area means over the "
-               "zone's floor and roof.\n";
+               "start; load work: surface loads, tractions and the FE's weight. E_int = fe_interface_work - "
+               "dem_interface_work. Settlement -u_z (mm), area means over the zone's floor and roof. Negative "
+               "times: settling under gravity (gravity_factor) before the loads.\n";
         csv << "time_s,load_factor,surface_load_z_N,dem_wall_force_z_N,fe_interface_load_z_N,force_balance_rel,"
-               "wall_mismatch_m,fe_interface_work_J,dem_interface_work_J,interface_energy_error_J,surface_load_work_J,"
+               "wall_mismatch_m,fe_interface_work_J,dem_interface_work_J,interface_energy_error_J,load_work_J,"
                "floor_force_z_N,roof_force_z_N,floor_settlement_mm,roof_settlement_mm,surface_settlement_mm,dem_kinetic_J,fe_kinetic_J,"
-               "dem_s,fe_s,exchange_s";
+               "gravity_factor,support_reaction_z_N,rigid_wall_force_z_N,dem_s,fe_s,exchange_s";
         for (std::size_t k = 0; k < p.monitor_points.size(); ++k)
           csv << ",sigma_zz_kPa_" << k + 1;
         csv << "\n";
@@ -464,7 +516,9 @@ namespace interlock::coupling
             << dealii::Utilities::MPI::n_mpi_processes(comm) << " rank(s).\n"
             << "  FE step " << dem::fmt(dt_fe) << " s = " << result.sub_steps << " DEM steps of "
             << dem::fmt(result.dem_time_step) << " s (critical " << dem::fmt(result.dem_critical_time_step)
-            << " s); " << result.fe_steps << " FE steps to " << dem::fmt(p.end_time) << " s.\n";
+            << " s); " << result.fe_steps << " FE steps to " << dem::fmt(p.end_time) << " s"
+            << (settling_steps > 0 ? " from " + dem::fmt(start_time) + " s (settling under gravity to 0 s)" : std::string())
+            << ".\n";
 
       double dem_s = 0., fe_s = 0., exchange_s = 0.;
       const fem::Point3 top_centre = {{0.5 * (p.solid.domain.x_range[0] + p.solid.domain.x_range[1]),
@@ -482,6 +536,8 @@ namespace interlock::coupling
         const double surface_w   = solid.external_work() - m.fe_work;
         const double fe_kinetic  = solid.kinetic_energy();
         const double total_load  = solid.total_surface_load(time)[2];
+        const double support     = support_z();
+        const double rigid       = rigid_wall_z();
         double balance = 0.;
         for (unsigned int d = 0; d < 3; ++d)
           balance = std::max(balance, std::abs(m.dem_wall_force[d] - m.fe_interface_load[d]));
@@ -501,7 +557,9 @@ namespace interlock::coupling
         result.floor_force        = floor_force;
         result.roof_force         = roof_force;
         result.surface_settlement = surface;
-        result.surface_load_work  = surface_w;
+        result.load_work  = surface_w;
+        result.support_reaction_z = support;
+        result.rigid_wall_force_z = rigid;
         if (root)
         {
           const double dem_kinetic = sim->energies().kinetic_translational + sim->energies().kinetic_rotational;
@@ -509,15 +567,16 @@ namespace interlock::coupling
           csv << time << ',' << factor << ',' << total_load << ',' << m.dem_wall_force[2] << ','
               << m.fe_interface_load[2] << ',' << balance << ',' << m.max_wall_mismatch << ',' << m.fe_work << ',' << m.dem_work << ','
               << m.energy_error() << ',' << surface_w << ',' << floor_force << ',' << roof_force << ',' << 1e3 * floor << ',' << 1e3 * roof << ','
-              << 1e3 * surface << ',' << dem_kinetic << ',' << fe_kinetic << ',' << dem_s << ',' << fe_s << ','
-              << exchange_s;
+              << 1e3 * surface << ',' << dem_kinetic << ',' << fe_kinetic << ','
+              << (p.solid.gravity > 0. ? gravity_factor(time) : 0.) << ',' << support << ',' << rigid << ','
+              << dem_s << ',' << fe_s << ',' << exchange_s;
           for (const double value : sigma)
             csv << ',' << 1e-3 * value;
           csv << '\n';
         }
       };
 
-      snapshot(0.);
+      snapshot(start_time);
       monitor_row(interface.monitors());
       const unsigned int vtu_every =
         p.vtu_interval > 0. ? std::max(1u, static_cast<unsigned int>(std::lround(p.vtu_interval / dt_fe))) : 0u;
@@ -526,6 +585,8 @@ namespace interlock::coupling
       for (unsigned int n = 1; n <= result.fe_steps; ++n)
       {
         Clock::time_point t0 = Clock::now();
+        if (root && p.solid.gravity > 0.)
+          sim->set_gravity({0., 0., -p.solid.gravity * gravity_factor(solid.time() + 0.5 * dt_fe)});
         interface.begin_interval(sim.get(), dt_fe);
         exchange_s += seconds_since(t0);
 
@@ -545,11 +606,20 @@ namespace interlock::coupling
         interface.fe_stepped();
         exchange_s += seconds_since(t0);
         const double surface_work_now = solid.external_work() - interface.monitors().fe_work;
-        result.surface_load_work_gross += std::abs(surface_work_now - surface_work);
+        result.load_work_gross += std::abs(surface_work_now - surface_work);
         surface_work = surface_work_now;
 
-        if (n % p.monitor_interval == 0 || n == result.fe_steps)
+        if (n % p.monitor_interval == 0 || n == result.fe_steps || n == settling_steps)
           monitor_row(m);
+        if (n == settling_steps)
+        {
+          result.settled_support_reaction_z = result.support_reaction_z;
+          result.settled_rigid_wall_force_z = result.rigid_wall_force_z;
+          result.settled_fe_kinetic         = solid.kinetic_energy();
+          double dem_kinetic                = root ? sim->energies().kinetic() : 0.;
+          MPI_Bcast(&dem_kinetic, 1, MPI_DOUBLE, 0, comm);
+          result.settled_dem_kinetic = dem_kinetic;
+        }
         if ((vtu_every > 0 && n % vtu_every == 0) || n == result.fe_steps)
           snapshot(solid.time());
         progress.update(n);
@@ -574,12 +644,13 @@ namespace interlock::coupling
       result.exchange_seconds       = exchange_s;
       result.total_seconds          = seconds_since(start);
 
+      const double end_load = -solid.total_surface_load(solid.time())[2]; // collective
       if (root)
       {
         csv.close();
         std::filesystem::rename(dir / "monitors.csv.incomplete", dir / "monitors.csv");
         std::filesystem::rename(dir / "coupled.pvd.incomplete", dir / "coupled.pvd");
-        const double energy_share = std::abs(result.interface_energy_error) / std::max(result.surface_load_work_gross, 1e-300);
+        const double energy_share = std::abs(result.interface_energy_error) / std::max(result.load_work_gross, 1e-300);
         std::ostringstream s;
         s << "Coupled DEM-FE run\n"
           << "  spheres                      " << result.n_spheres << "\n"
@@ -594,15 +665,31 @@ namespace interlock::coupling
         s << "  surface settlement (centre)  " << dem::fmt(1e3 * result.surface_settlement, "%.6g") << " mm\n"
           << "  DEM interface force z        " << dem::fmt(result.dem_wall_force[2], "%.6g") << " N\n"
           << "  max force balance error      " << dem::fmt(result.max_force_balance_error) << " (relative)\n"
-          << "  interface energy error       " << dem::fmt(result.interface_energy_error) << " J of surface-load work "
-          << dem::fmt(result.surface_load_work) << " J (max ratio " << dem::fmt(result.max_relative_interface_energy_error)
-          << "), of its gross work " << dem::fmt(result.surface_load_work_gross) << " J: "
+          << "  interface energy error       " << dem::fmt(result.interface_energy_error) << " J of load work "
+          << dem::fmt(result.load_work) << " J (max ratio " << dem::fmt(result.max_relative_interface_energy_error)
+          << "), of its gross work " << dem::fmt(result.load_work_gross) << " J: "
           << dem::fmt(100. * energy_share, "%.3g") << " %\n"
-          << "  DEM energy balance error     " << dem::fmt(result.dem_energy_balance_error) << " J\n"
-          << "  time: DEM " << dem::fmt(dem_s) << " s, FE " << dem::fmt(fe_s) << " s, exchange " << dem::fmt(exchange_s)
+          << "  DEM energy balance error     " << dem::fmt(result.dem_energy_balance_error) << " J\n";
+        if (p.solid.gravity > 0.)
+        {
+          const double weight = result.fe_weight + result.dem_weight;
+          auto balance_line = [&](const char *when, const double support, const double rigid, const double load) {
+            const double carried = support + rigid;
+            s << "  " << when << dem::fmt(support, "%.10g") << " N supports + " << dem::fmt(rigid, "%.6g")
+              << " N rigid zone walls against " << dem::fmt(weight + load, "%.10g") << " N weight and load: "
+              << dem::fmt((carried - weight - load) / (weight + load), "%.3g") << " (relative)\n";
+          };
+          s << "  weight: FE " << dem::fmt(result.fe_weight, "%.10g") << " N, grains " << dem::fmt(result.dem_weight, "%.10g") << " N\n";
+          balance_line("settled (t = 0)              ", result.settled_support_reaction_z, result.settled_rigid_wall_force_z, 0.);
+          balance_line("at the end                   ", result.support_reaction_z, result.rigid_wall_force_z,
+                       end_load);
+          s << "  kinetic energy at t = 0      grains " << dem::fmt(result.settled_dem_kinetic) << " J, FE "
+            << dem::fmt(result.settled_fe_kinetic) << " J\n";
+        }
+        s << "  time: DEM " << dem::fmt(dem_s) << " s, FE " << dem::fmt(fe_s) << " s, exchange " << dem::fmt(exchange_s)
           << " s (" << dem::fmt(100. * exchange_s / std::max(dem_s, 1e-12), "%.2g") << " % of DEM), total "
           << dem::fmt(result.total_seconds) << " s\n";
-        if (result.surface_load_work_gross > 0. && energy_share > 0.01)
+        if (result.load_work_gross > 0. && energy_share > 0.01)
           s << "  WARNING: the interface energy error is " << dem::fmt(100. * energy_share, "%.3g")
             << " % of the load's gross work (above 1 %): the exchange is inaccurate at this FE step. "
                "Reduce FE domain/Time/Time step (the error falls about as its cube; docs/coupling.md).\n";

@@ -55,6 +55,13 @@ namespace interlock::coupling
     unsigned int sub_steps   = 0;     ///< N = Δt_F / Δt_D; 0: the smallest N within the safety
     double       end_time    = 0.1;   ///< s
     /**
+     * Settling before the loads (s): the run starts at t = −settling_time (rounded up to whole
+     * FE steps); gravity ramps from 0 to g on both sides over its first half (sin²) and the
+     * coupled system comes to rest under its own weight by t = 0, when the loads start. Must
+     * be > 0 when FE domain/Load/Gravity is; 0: no settling (and no gravity).
+     */
+    double       settling_time = 0.;
+    /**
      * A uniform velocity of the FE domain and the grains at t = 0 (m/s), the rigid-body check
      * of the coupling: the FE's faces must allow it (FE domain/Boundary conditions), and it may
      * have no component normal to a rigid zone wall. Mass-proportional Rayleigh damping and
@@ -92,15 +99,18 @@ namespace interlock::coupling
     fem::Point3 dem_wall_force = {{0., 0., 0.}};
     /** Interface work on the FE and of the DEM, and their difference E_int, J. */
     double fe_interface_work = 0., dem_interface_work = 0., interface_energy_error = 0.;
-    /** Work of the FE surface loads and tractions, J (FE external work minus interface work). */
-    double surface_load_work = 0.;
+    /**
+     * Work of the FE's loads — surface loads, tractions and, with gravity, its weight — J (the
+     * FE's external work minus the interface work).
+     */
+    double load_work = 0.;
     /**
      * Σ |ΔW| of that work over the FE steps, J: the energy the load put in and took out. Under a
      * cyclic load the net work returns to nearly 0 each cycle; this is the scale the interface
      * energy error is measured against.
      */
-    double surface_load_work_gross = 0.;
-    /** Largest |E_int| over the run relative to the surface load work at that time. */
+    double load_work_gross = 0.;
+    /** Largest |E_int| over the run relative to the load work at that time. */
     double max_relative_interface_energy_error = 0.;
     /** Mean settlement (−u_z, m) of the zone's floor and roof (if FE faces), and of the top surface centre. */
     double floor_settlement = 0., roof_settlement = 0., surface_settlement = 0.;
@@ -115,6 +125,18 @@ namespace interlock::coupling
      */
     double dem_energy_balance_error = 0.;
     bool   has_roof = false, has_floor = false;
+    /**
+     * Vertical balance (N, z up). The FE's weight ρ g V and the grains' Σ m g; the force the
+     * FE's fixed and roller faces exert on it, and the force the rigid zone walls (faces of
+     * the zone the FE does not cover) exert on the grains, at the end of settling (t = 0) and at the
+     * end. At rest, support_reaction_z + rigid_wall_force_z = fe_weight + dem_weight + the
+     * surface loads' total (down).
+     */
+    double fe_weight = 0., dem_weight = 0.;
+    double settled_support_reaction_z = 0., settled_rigid_wall_force_z = 0.;
+    double support_reaction_z = 0., rigid_wall_force_z = 0.;
+    /** At the end of settling: the kinetic energy of the grains and of the FE, J. */
+    double settled_dem_kinetic = 0., settled_fe_kinetic = 0.;
     /** Times of the rows of monitors.csv, s, and σ_zz at each monitor point there, Pa (tension +). */
     std::vector<double>              monitor_times;
     std::vector<std::vector<double>> monitor_sigma_zz;

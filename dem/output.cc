@@ -286,22 +286,23 @@ namespace interlock::dem
     const std::string walls     = directory_ + "/walls_" + tag + ".vtu";
     write_particles_vtu(particles, simulation);
     write_walls_vtu(walls, simulation);
-    particle_files_.emplace_back(simulation.time(), basename(particles));
-    wall_files_.emplace_back(simulation.time(), basename(walls));
+    const double time = time_origin_ + simulation.time();
+    particle_files_.emplace_back(time, basename(particles));
+    wall_files_.emplace_back(time, basename(walls));
     write_pvd(directory_ + "/particles.pvd", particle_files_);
     write_pvd(directory_ + "/walls.pvd", wall_files_);
     if (simulation.bonds().size() > 0)
     {
       const std::string bonds = directory_ + "/bonds_" + tag + ".vtu";
       write_bonds_vtu(bonds, simulation);
-      bond_files_.emplace_back(simulation.time(), basename(bonds));
+      bond_files_.emplace_back(time, basename(bonds));
       write_pvd(directory_ + "/bonds.pvd", bond_files_);
     }
     if (write_contacts_)
     {
       const std::string contacts = directory_ + "/contacts_" + tag + ".vtu";
       write_contacts_vtu(contacts, simulation);
-      contact_files_.emplace_back(simulation.time(), basename(contacts));
+      contact_files_.emplace_back(time, basename(contacts));
       write_pvd(directory_ + "/contacts.pvd", contact_files_);
     }
   }

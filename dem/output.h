@@ -24,6 +24,9 @@ namespace interlock::dem
     /** Write one snapshot of @p simulation and update the .pvd files. */
     void write(const Simulation &simulation);
 
+    /** The .pvd files list @p origin + Simulation::time() (s): a run whose clock starts elsewhere. */
+    void set_time_origin(const double origin) { time_origin_ = origin; }
+
     /** Also write the sphere–sphere contacts (force chains, write_contacts_vtu()) as contacts.pvd. */
     void set_write_contacts(const bool write) { write_contacts_ = write; }
 
@@ -34,6 +37,7 @@ namespace interlock::dem
     std::string                             directory_;
     unsigned int                            index_ = 0;
     bool                                    write_contacts_ = false;
+    double                                  time_origin_ = 0.;
     std::vector<std::pair<double, std::string>> particle_files_, wall_files_, bond_files_, contact_files_;
   };
 

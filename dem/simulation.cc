@@ -1425,6 +1425,26 @@ namespace interlock::dem
     return e;
   }
 
+  double Simulation::gravitational_energy() const
+  {
+    double e = 0.;
+    for (std::size_t i = 0; i < spheres_.size(); ++i)
+      if (spheres_.motion[i] == SphereSet::Motion::free)
+        e -= spheres_.mass[i] * dot(gravity_of_material_[spheres_.material[i]], spheres_.position[i]);
+    for (std::size_t c = 0; c < clumps_.size(); ++c)
+      e -= clumps_.mass[c] * dot(settings_.gravity, clumps_.position[c]);
+    return e;
+  }
+
+  void Simulation::set_gravity(const Vec3 &gravity)
+  {
+    const double before = gravitational_energy();
+    settings_.gravity   = gravity;
+    for (std::size_t m = 0; m < gravity_of_material_.size(); ++m)
+      gravity_of_material_[m] = (m < settings_.weight_factor.size() ? settings_.weight_factor[m] : 1.) * gravity;
+    initial_energy_ += gravitational_energy() - before;
+  }
+
   EnergyBalance Simulation::energies() const
   {
     EnergyBalance b;
@@ -1436,8 +1456,8 @@ namespace interlock::dem
         const double m = spheres_.mass[i];
         b.kinetic_translational += 0.5 * m * norm_square(spheres_.velocity[i]);
         b.kinetic_rotational += 0.5 / spheres_.inv_inertia[i] * norm_square(spheres_.angular_velocity[i]);
-        b.gravitational -= m * dot(gravity_of_material_[spheres_.material[i]], spheres_.position[i]);
       }
+    b.gravitational = gravitational_energy();
     for (std::size_t k = 0; k < bonds_.size(); ++k)
       if (bonds_.intact[k])
         b.bond_elastic += bond_energy(bond_laws_[bonds_.law[k]], bonds_.section[k], bonds_.state[k],
@@ -1449,7 +1469,6 @@ namespace interlock::dem
     {
       b.kinetic_translational += 0.5 * clumps_.mass[c] * norm_square(clumps_.velocity[c]);
       b.kinetic_rotational += clumps_.rotational_energy(c);
-      b.gravitational -= clumps_.mass[c] * dot(settings_.gravity, clumps_.position[c]);
     }
     b.elastic = contacts_.kind == ContactLawKind::linear ?
                   elastic_energy(contacts_.linear_sphere, contacts_.linear_wall) :

@@ -215,6 +215,14 @@ namespace interlock::dem
      */
     void set_time_step(double time_step);
 
+    /**
+     * Change gravity (m/s²), before or after setup(), e.g. to ramp it up. The jump of the
+     * potential energy, −Σ m Δg·x, is energy the field's change put in: it moves the energy
+     * balance's reference with it, so that energy_balance_error() stays the integrator's.
+     */
+    void set_gravity(const Vec3 &gravity);
+    const Vec3 &gravity() const { return settings_.gravity; }
+
     /** Critical time step estimate (s) and a sentence saying where it comes from. */
     double      critical_time_step() const { return critical_step_; }
     std::string critical_time_step_origin() const { return critical_origin_; }
@@ -308,6 +316,8 @@ namespace interlock::dem
     double place_members(std::size_t c, bool move);
     /** Largest sphere displacement since the last rebuild (m). */
     double max_displacement() const;
+    /** −Σ m g·x over free spheres and clumps (J). */
+    double gravitational_energy() const;
     void estimate_critical_time_step();
     /** Estimate the critical step and refuse a time step above safety × critical. */
     void check_time_step();

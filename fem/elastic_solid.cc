@@ -586,9 +586,16 @@ namespace interlock::fem
   void
   ElasticSolid::Implementation::assemble_load(const double time,
                                               Vector      &load,
-                                              const bool   with_vertex_forces) const
+                                              const bool   with_vertex_forces,
+                                              const bool   with_gravity) const
   {
     load = 0.;
+    if (with_gravity && gravity_factor)
+      {
+        const double factor = gravity_factor(time);
+        if (factor != 0.)
+          load.add(factor, gravity_load);
+      }
     for (unsigned int l = 0; l < surface_load_vectors.size(); ++l)
       {
         const double factor = parameters.surface_loads[l].history.value(time);
@@ -621,10 +628,14 @@ namespace interlock::fem
   SolveInfo
   ElasticSolid::Implementation::solve_geostatic()
   {
+    AssertThrow(!gravity_factor,
+                dealii::ExcMessage("ElasticSolid::solve_geostatic: gravity acts as a load here "
+                                   "(set_gravity_factor()), not as a geostatic state."));
     SolveInfo info;
     work_rhs = gravity_load;
     static_constraints.set_zero(work_rhs);
     geostatic_displacement = 0.;
+    geostatic_solved       = true;
     if (work_rhs.l2_norm() > 0.)
       {
         if (!static_amg_built)
@@ -895,8 +906,93 @@ namespace interlock::fem
   ElasticSolid::Implementation::total_surface_load(const double time) const
   {
     Vector load(locally_owned_dofs, mpi_communicator);
-    assemble_load(time, load, /*with_vertex_forces=*/false);
+    assemble_load(time, load, /*with_vertex_forces=*/false, /*with_gravity=*/false);
     return component_sums(load);
+  }
+
+
+
+  Point3
+  ElasticSolid::Implementation::support_reaction(const std::vector<unsigned int> &boundary_ids) const
+  {
+    // The dofs the supports hold: all components on a fixed face, the normal one on a roller.
+    dealii::IndexSet held(dof_handler.n_dofs());
+    for (const unsigned int id : boundary_ids)
+      {
+        const FaceCondition condition = id < 6 ? parameters.face_conditions[id] : FaceCondition::free;
+        AssertThrow(condition == FaceCondition::fixed || condition == FaceCondition::roller,
+                    dealii::ExcMessage("ElasticSolid::support_reaction: boundary id " + std::to_string(id) +
+                                       " is no fixed or roller face of the block (ids 0-5: X min, X max, "
+                                       "Y min, Y max, Bottom, Top; Boundary conditions)."));
+        const dealii::ComponentMask mask =
+          condition == FaceCondition::fixed ? dealii::ComponentMask(dim, true) :
+                                              fe.component_mask(dealii::FEValuesExtractors::Scalar(id / 2));
+        held.add_indices(dealii::DoFTools::extract_boundary_dofs(
+          dof_handler, mask, {static_cast<dealii::types::boundary_id>(id)}));
+      }
+    held = held & locally_owned_dofs;
+
+    // The nodal residual r = K u + C v + M a − F of the total state, hanging-node condensed
+    // (a hanging dof's share goes to its masters, which may be held).
+    const double gravity = parameters.gravity *
+                           (gravity_factor ? gravity_factor(current_time) : (geostatic_solved ? 1. : 0.));
+    const dealii::QGauss<dim>                 quadrature(fe.degree + 1);
+    dealii::FEValues<dim>                     fe_values(mapping, fe, quadrature,
+                                    dealii::update_values | dealii::update_gradients |
+                                      dealii::update_JxW_values);
+    const dealii::FEValuesExtractors::Vector u(0);
+    const unsigned int                        n = fe.n_dofs_per_cell(), n_q = quadrature.size();
+    std::vector<dealii::SymmetricTensor<2, dim>> strain(n_q), geostatic_strain(n_q), strain_rate(n_q);
+    std::vector<dealii::Tensor<1, dim>>          a(n_q), v(n_q);
+    dealii::Vector<double>                       cell_residual(n), cell_a(n), cell_v(n);
+    std::vector<dealii::types::global_dof_index> dofs(n);
+    Vector                                       residual(locally_owned_dofs, mpi_communicator);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        {
+          const Material &mat = parameters.domain.layers[cell->material_id()].material;
+          fe_values.reinit(cell);
+          cell->get_dof_indices(dofs);
+          fe_values[u].get_function_symmetric_gradients(ghosted_displacement, strain);
+          fe_values[u].get_function_symmetric_gradients(ghosted_geostatic_displacement, geostatic_strain);
+          fe_values[u].get_function_symmetric_gradients(ghosted_velocity, strain_rate);
+          fe_values[u].get_function_values(ghosted_acceleration, a);
+          fe_values[u].get_function_values(ghosted_velocity, v);
+          cell->get_dof_values(ghosted_acceleration, cell_a);
+          cell->get_dof_values(ghosted_velocity, cell_v);
+          cell_residual = 0.;
+          for (unsigned int q = 0; q < n_q; ++q)
+            {
+              const dealii::SymmetricTensor<2, dim> sigma =
+                stress(cell->material_id(), strain[q] + geostatic_strain[q] + mat.rayleigh_beta * strain_rate[q]);
+              // Consistent mass: ρ (a + α v) at the point; lumped: the dof's own mass ρ ∫ N_i
+              // times its own a + α v.
+              const dealii::Tensor<1, dim> inertia = mat.density * (a[q] + mat.rayleigh_alpha * v[q]);
+              const double                 JxW     = fe_values.JxW(q);
+              for (unsigned int i = 0; i < n; ++i)
+                {
+                  const unsigned int c   = fe.system_to_component_index(i).first;
+                  const double       N_i = fe_values.shape_value(i, q);
+                  const double       m_a = parameters.lumped_mass ?
+                                             mat.density * (cell_a(i) + mat.rayleigh_alpha * cell_v(i)) :
+                                             inertia[c];
+                  cell_residual(i) += (sigma * fe_values[u].symmetric_gradient(i, q) +
+                                       N_i * (m_a + (c == 2 ? mat.density * gravity : 0.))) *
+                                      JxW;
+                }
+            }
+          hanging_node_constraints.distribute_local_to_global(cell_residual, dofs, residual);
+        }
+    residual.compress(dealii::VectorOperation::add);
+    residual -= vertex_force;
+
+    std::array<double, dim> reaction = {{0., 0., 0.}};
+    for (const auto dof : held)
+      reaction[owned_dof_component[locally_owned_dofs.index_within_set(dof)]] += residual[dof];
+    dealii::Utilities::MPI::sum(dealii::ArrayView<const double>(reaction.data(), dim),
+                                mpi_communicator,
+                                dealii::ArrayView<double>(reaction.data(), dim));
+    return reaction;
   }
 
 
@@ -937,6 +1033,33 @@ namespace interlock::fem
   ElasticSolid::add_uniform_velocity(const Point3 &v)
   {
     implementation->add_uniform_velocity(v);
+  }
+
+  void
+  ElasticSolid::set_gravity_factor(std::function<double(double)> factor)
+  {
+    AssertThrow(!implementation->geostatic_solved,
+                dealii::ExcMessage("ElasticSolid::set_gravity_factor: the geostatic state already "
+                                   "holds gravity (solve_geostatic())."));
+    implementation->gravity_factor = std::move(factor);
+  }
+
+  double
+  ElasticSolid::weight() const
+  {
+    return -implementation->component_sums(implementation->gravity_load)[2];
+  }
+
+  Point3
+  ElasticSolid::support_reaction(const unsigned int boundary_id) const
+  {
+    return implementation->support_reaction(std::vector<unsigned int>{boundary_id});
+  }
+
+  Point3
+  ElasticSolid::support_reaction(const std::vector<unsigned int> &boundary_ids) const
+  {
+    return implementation->support_reaction(boundary_ids);
   }
 
   SolveInfo

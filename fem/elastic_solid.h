@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -138,6 +139,33 @@ namespace interlock::fem
     solve_geostatic();
 
     /**
+     * Gravity as a load instead of a geostatic state: from now on the body force ρ g f(t)
+     * (Load/Gravity, in −z) joins the loads of solve_static() and advance(), and their
+     * external_work(), with f = @p factor(t). For a domain whose self-weight rests partly on
+     * something the FE does not hold, such as a DEM zone: its geostatic state is no static
+     * solve of the FE alone, so the coupled scenario lets both sides settle under gravity
+     * together. solve_geostatic() then throws. Not collective; every rank must set it.
+     */
+    void
+    set_gravity_factor(std::function<double(double)> factor);
+
+    /**
+     * The force that the supports of face @p boundary_id (0–5: x min, x max, y min, y max,
+     * bottom, top; fixed or roller) exert on the body now, N: Σ over the components they hold
+     * of the nodal residual K u + C v + M a − F, with the total displacement (geostatic
+     * included), gravity, and the vertex forces on those components. At rest it balances the
+     * loads and the weight the face carries. Throws if the face is free or absorbing. A dof
+     * on an edge that two such faces share counts for each that holds its component: for a
+     * total over several faces use the other form.
+     */
+    Point3
+    support_reaction(const unsigned int boundary_id) const;
+
+    /** The force of the supports of all faces @p boundary_ids together, each held dof once. */
+    Point3
+    support_reaction(const std::vector<unsigned int> &boundary_ids) const;
+
+    /**
      * Static solve K u = F(@p time) under the surface loads and tractions at @p time and the
      * current vertex forces; sets u, v = 0, a = 0 and the time to @p time.
      */
@@ -223,6 +251,10 @@ namespace interlock::fem
      */
     Point3
     total_vertex_force() const;
+
+    /** The weight ρ g V of the mesh (Load/Gravity), N. */
+    double
+    weight() const;
 
     /** Σ over the mesh of the surface-load and traction vectors at @p time, per component, N. */
     Point3

@@ -24,6 +24,7 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <functional>
 #include <memory>
 #include <unordered_map>
 #include <utility>
@@ -62,6 +63,8 @@ namespace interlock::fem
     quadratic_form(const Matrix &A, const Vector &x) const;
     Point3
     total_surface_load(const double time) const;
+    Point3
+    support_reaction(const std::vector<unsigned int> &boundary_ids) const;
 
     // --- elastic_solid_io.cc ----------------------------------------------------------
     std::vector<InterfaceVertex>
@@ -156,10 +159,17 @@ namespace interlock::fem
     // takes contributions to other ranks' entries until compress()).
     Vector vertex_force;
 
+    // set_gravity_factor(): f(t) of gravity as a load; empty while gravity is geostatic.
+    std::function<double(double)> gravity_factor;
+    bool                          geostatic_solved = false;
+
     // F(t) into @p load: the surface loads and tractions at @p time, plus the vertex forces
-    // if @p with_vertex_forces.
+    // if @p with_vertex_forces and gravity as a load (set_gravity_factor()) if @p with_gravity.
     void
-    assemble_load(const double time, Vector &load, const bool with_vertex_forces = true) const;
+    assemble_load(const double time,
+                  Vector      &load,
+                  const bool   with_vertex_forces = true,
+                  const bool   with_gravity       = true) const;
 
     // Work vectors of the time loop (allocated once in setup()).
     Vector work_rhs, work_m, work_c;

@@ -139,6 +139,8 @@ namespace interlock::fem
   double
   LoadHistory::value(const double time) const
   {
+    if (time < 0.)
+      return 0.;
     switch (kind)
       {
         case Kind::constant:

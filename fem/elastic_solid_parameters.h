@@ -135,7 +135,10 @@ namespace interlock::fem
     absorbing
   };
 
-  /** A dimensionless time factor f(t) that scales a load. */
+  /**
+   * A dimensionless time factor f(t) that scales a load. Every kind is 0 before t = 0: loads
+   * start at t = 0 (a coupled run settles under gravity at negative times first).
+   */
   struct LoadHistory
   {
     enum class Kind

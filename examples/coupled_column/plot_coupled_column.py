@@ -54,7 +54,7 @@ def main():
     middle.legend(loc="upper right", fontsize=8)
     middle.grid(alpha=0.3)
 
-    bottom.plot(t, m["surface_load_work_J"], label="work of the surface load")
+    bottom.plot(t, m["load_work_J"], label="work of the surface load")
     bottom.plot(t, m["fe_interface_work_J"], label="interface work on the FE")
     bottom.plot(t, m["dem_interface_work_J"], "--", label="DEM work on the FE faces")
     bottom.plot(t, m["interface_energy_error_J"], label="interface energy error")

@@ -77,10 +77,10 @@ TEST(Coupled, ColumnTransfersTheLoadThroughTheDemZone)
 
   // Interface energy: what the exchange created or lost, against the work of the load
   // (measured 1.8e-3 of it at N = 11); 1 %.
-  const double energy = std::abs(r.interface_energy_error) / r.surface_load_work;
+  const double energy = std::abs(r.interface_energy_error) / r.load_work;
   EXPECT_LT(energy, 0.01);
   report("coupling.column: interface energy error %.3g J = %.2e of the load's work %.3g J (< 1e-2) -> %s\n",
-         r.interface_energy_error, energy, r.surface_load_work, verdict(energy < 0.01));
+         r.interface_energy_error, energy, r.load_work, verdict(energy < 0.01));
 
   // 1-D consolidation: the subgrade's mean top settlement is q H / M (verification.md);
   // within 1 %. The mean over the floor with the nodal weights of a uniform pressure is
@@ -145,15 +145,15 @@ TEST(Coupled, InterfaceEnergyErrorIsSmallUnderACyclicLoad)
   p.output_directory += "_fine";
   const coupling::CoupledResult fine = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
 
-  const double share_coarse = std::abs(coarse.interface_energy_error) / coarse.surface_load_work_gross;
-  const double share_fine   = std::abs(fine.interface_energy_error) / fine.surface_load_work_gross;
-  EXPECT_GT(coarse.surface_load_work_gross, 10. * std::abs(coarse.surface_load_work)); // it is cyclic
+  const double share_coarse = std::abs(coarse.interface_energy_error) / coarse.load_work_gross;
+  const double share_fine   = std::abs(fine.interface_energy_error) / fine.load_work_gross;
+  EXPECT_GT(coarse.load_work_gross, 10. * std::abs(coarse.load_work)); // it is cyclic
   EXPECT_LT(share_coarse, 0.01);
   EXPECT_LT(share_fine, share_coarse);
   EXPECT_LT(coarse.max_force_balance_error, 1e-12);
   report("coupling.cyclic: E_int %.3g J of gross load work %.3g J (net %.3g J): %.2e (< 1e-2) -> %s; at dt_F = %.0e s "
          "%.2e: %.3g x smaller (falls) -> %s\n",
-         coarse.interface_energy_error, coarse.surface_load_work_gross, coarse.surface_load_work, share_coarse,
+         coarse.interface_energy_error, coarse.load_work_gross, coarse.load_work, share_coarse,
          verdict(share_coarse < 0.01), fine.fe_time_step, share_fine, share_coarse / share_fine,
          verdict(share_fine < share_coarse));
 }
@@ -204,12 +204,12 @@ TEST(Coupled, RigidTranslationChangesNoContactForceAndDoesNoInterfaceWork)
   EXPECT_LT(elastic, 1e-8);
   // Interface work: the translation adds v·(impulse) to the FE's and the grains' side alike,
   // so E_int stays; its change within 1e-8 of the external work (issue 7).
-  const double work = std::abs(moving.interface_energy_error - rest.interface_energy_error) / rest.surface_load_work;
+  const double work = std::abs(moving.interface_energy_error - rest.interface_energy_error) / rest.load_work;
   EXPECT_LT(work, 1e-8);
   // The DEM's own energy balance, undamped: an enclosed zone ran away here before contacts
   // with deformable triangles were chosen by their closest points (Simulation::
   // choose_face_contacts); 1e-6 of the load's work.
-  const double dem_balance = std::abs(rest.dem_energy_balance_error) / rest.surface_load_work;
+  const double dem_balance = std::abs(rest.dem_energy_balance_error) / rest.load_work;
   EXPECT_LT(dem_balance, 1e-6);
   // And the zone moved as a whole: the floor's mean settlement is the rest run's minus v t.
   const double shift = relative(rest.floor_settlement - moving.floor_settlement, 0.05 * p.end_time);
@@ -217,7 +217,7 @@ TEST(Coupled, RigidTranslationChangesNoContactForceAndDoesNoInterfaceWork)
   report("coupling.rigid: moving at 0.05 m/s vs at rest: floor load %.6g N (rel. diff %.1e), roof %.1e, contact "
          "energy %.1e (< 1e-8); E_int change %.1e of the load's work %.3g J (< 1e-8); floor moved v t to %.1e; DEM "
          "energy balance %.1e of the load's work (< 1e-6) -> %s\n",
-         rest.floor_force, floor, roof, elastic, work, rest.surface_load_work, shift, dem_balance,
+         rest.floor_force, floor, roof, elastic, work, rest.load_work, shift, dem_balance,
          verdict(floor < 1e-8 && roof < 1e-8 && elastic < 1e-8 && work < 1e-8 && shift < 1e-8 && dem_balance < 1e-6));
 }
 
@@ -245,6 +245,64 @@ TEST(Coupled, EquivalentContinuumGivesTheSameSurfaceSettlement)
   report("coupling.equivalent: surface settlement coupled %.5g mm, FE with the zone as M = %.4g MPa %.5g mm: "
          "%.2f %% (< 5 %%) -> %s\n",
          1e3 * r.surface_settlement, 1e-6 * m_zone, 1e3 * equivalent, 100. * difference, verdict(difference < 0.05));
+}
+
+TEST(Coupled, SettlesUnderGravityAndCarriesItsWeightToTheBase)
+{
+  // The column with gravity on both sides (issue 7): it settles for 0.2 s before the load
+  // (gravity ramps over the first 0.1 s; t runs from -0.2 s to 0), then q ramps to 10 kPa
+  // over 20 ms and rests to 0.1 s. At rest the FE base carries the FE's weight, the grains'
+  // and the load, and the subgrade settles as a laterally confined column.
+  coupling::CoupledParameters p = column("coupled_test_gravity_np" + std::to_string(n_ranks()));
+  p.solid.gravity                          = 9.81;
+  p.settling_time                          = 0.2;
+  p.solid.surface_loads[0].history.duration = 0.02;
+  p.end_time                               = 0.1;
+  std::ostringstream            log;
+  const coupling::CoupledResult r = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
+
+  // The weights against ρ g V per layer and Σ m g (500 spheres); to round-off.
+  const double g = 9.81, area = 0.04, r_s = p.sphere_radius;
+  const double fe_weight  = g * area * (2000. * 0.1 + 1900. * 0.2);
+  const double dem_weight = 500. * p.density * 4. / 3. * M_PI * r_s * r_s * r_s * g;
+  EXPECT_NEAR(r.fe_weight, fe_weight, 1e-12 * fe_weight);
+  EXPECT_NEAR(r.dem_weight, dem_weight, 1e-12 * dem_weight);
+
+  // At rest the base reaction (from the FE's nodal residuals at the fixed base) equals the
+  // weight plus the applied load within 1e-6 (issue 7), after settling (t = 0) and at the end.
+  // The frictionless rigid side walls of the zone carry nothing vertical.
+  const double weight = fe_weight + dem_weight, qA = 10e3 * area;
+  const double settled = std::abs(r.settled_support_reaction_z + r.settled_rigid_wall_force_z - weight) / weight;
+  const double loaded  = std::abs(r.support_reaction_z + r.rigid_wall_force_z - weight - qA) / (weight + qA);
+  EXPECT_LT(settled, 1e-6);
+  EXPECT_LT(loaded, 1e-6);
+  report("coupling.gravity: base reaction %.10g N vs weight %.10g N after settling: %.2e (< 1e-6) -> %s; "
+         "%.10g N vs weight + qA %.10g N at the end: %.2e (< 1e-6) -> %s\n",
+         r.settled_support_reaction_z, weight, settled, verdict(settled < 1e-6), r.support_reaction_z, weight + qA,
+         loaded, verdict(loaded < 1e-6));
+
+  // The subgrade's top (the zone's floor) under what rests on it, (W_upper + W_grains) / A + q,
+  // and its own weight: s = (p H + ρ g H² / 2) / M (1-D consolidation, verification.md);
+  // linear elements give the nodal values of a 1-D bar exactly, so at rest what remains is
+  // the residual motion (measured 1.1e-7; the load-only column above, still ringing at its
+  // end, 0.55 %). 1e-4.
+  const double M       = p.solid.domain.layers[2].material.constrained_modulus(), H = 0.2;
+  const double above   = (g * area * 2000. * 0.1 + dem_weight) / area + 10e3;
+  const double closed  = (above * H + 0.5 * 1900. * g * H * H) / M;
+  const double error   = std::abs(r.floor_settlement - closed) / closed;
+  EXPECT_LT(error, 1e-4);
+  report("coupling.gravity: subgrade settlement %.6g mm vs (p H + rho g H^2/2) / M = %.6g mm: %.2e (< 1e-4) -> %s\n",
+         1e3 * r.floor_settlement, 1e3 * closed, error, verdict(error < 1e-4));
+
+  // The exchange stays exact in force and small in energy with gravity on both sides, and the
+  // DEM's own balance (ramped gravity booked) stays small against the load work.
+  EXPECT_LT(r.max_force_balance_error, 1e-12);
+  const double energy = std::abs(r.interface_energy_error) / r.load_work_gross;
+  EXPECT_LT(energy, 0.01);
+  report("coupling.gravity: kinetic energy at t = 0: grains %.2e J, FE %.2e J; E_int %.3g J = %.2e of the gross "
+         "load work %.4g J (< 1e-2) -> %s; DEM energy balance %.2e J\n",
+         r.settled_dem_kinetic, r.settled_fe_kinetic, r.interface_energy_error, energy, r.load_work_gross,
+         verdict(energy < 0.01), r.dem_energy_balance_error);
 }
 
 TEST(Coupled, TwoRanksGiveTheResultOfOne)

@@ -258,3 +258,58 @@ TEST(StaticVerification, SurfaceLoadTotalsMatchFootprint)
          std::abs(total[2] / expected - 1.),
          verdict(std::abs(total[2] / expected - 1.) < 5e-3));
 }
+
+TEST(StaticVerification, SupportReactionBalancesWeightAndLoad)
+{
+  // The layered column (hanging nodes across the ballast–capping interface) under its weight
+  // and q over the whole top: the fixed base's reaction from the nodal residuals
+  // (ElasticSolid::support_reaction) is ρ g V + q A, with gravity as a geostatic state and as
+  // a load (set_gravity_factor, the coupled scenario's way); the rollers on the sides take
+  // no vertical force and, with the K0 state, balance each other. 1e-9: the CG stop (1e-12).
+  const double           q = 100.e3;
+  ElasticSolidParameters p = layered_column(q);
+  p.gravity                = 9.81;
+  p.domain.refinement_region = Box3{{{0., 0., -0.6}}, {{0.5, 0.5, 0.}}};
+  p.domain.refinement_levels = 1;
+  double weight = 0.;
+  for (const Layer &l : p.domain.layers)
+    weight += l.material.density * p.gravity * l.thickness; // per m², A = 1 m²
+  const double expected = weight + q;
+
+  for (const bool as_load : {false, true})
+    {
+      ElasticSolid solid(p, MPI_COMM_WORLD);
+      solid.setup();
+      EXPECT_NEAR(solid.weight(), weight, 1e-12 * weight);
+      if (as_load)
+        solid.set_gravity_factor([](double) { return 1.; });
+      else
+        solid.solve_geostatic();
+      solid.solve_static(0.);
+      const Point3 base  = solid.support_reaction(boundary_id::bottom);
+      const Point3 x_min = solid.support_reaction(boundary_id::x_min);
+      const Point3 x_max = solid.support_reaction(boundary_id::x_max);
+      const Point3 all   = solid.support_reaction({0, 1, 2, 3, 4});
+      const double error = std::abs(base[2] - expected) / expected;
+      EXPECT_LT(error, 1e-9);
+      EXPECT_LT(std::abs(all[2] - expected), 1e-9 * expected); // the rollers add nothing vertical
+      // All supports together balance no horizontal load (each edge dof once).
+      EXPECT_LT(std::abs(all[0]) + std::abs(all[1]), 1e-9 * expected);
+      EXPECT_EQ(x_min[1], 0.); // a roller holds its normal component only
+      EXPECT_EQ(x_min[2], 0.);
+      EXPECT_GT(x_min[0], 0.); // the K0 state pushes on the walls: the wall pushes back in +x
+      EXPECT_LT(x_max[0], 0.);
+      report("fem.static: support reaction, gravity as %s: base %.10g N vs rho g V + q A = %.10g N: %.1e "
+             "(tolerance 1e-9); side rollers %.6g N, %.6g N -> %s\n",
+             as_load ? "a load" : "a geostatic state", base[2], expected, error, x_min[0], x_max[0],
+             verdict(error < 1e-9));
+    }
+
+  // Only fixed and roller faces have a reaction.
+  ElasticSolid solid(p, MPI_COMM_WORLD);
+  solid.setup();
+  EXPECT_THROW(solid.support_reaction(boundary_id::top), std::exception);
+  EXPECT_THROW(solid.support_reaction(7), std::exception);
+  solid.solve_geostatic();
+  EXPECT_THROW(solid.set_gravity_factor([](double) { return 1.; }), std::exception);
+}
