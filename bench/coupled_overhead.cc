@@ -3,7 +3,8 @@
 //
 //   coupled_overhead_bench COLUMN.prm [radius=0.005] [end_time=0.03]
 //
-// 1. The coupled column (examples/coupled_column/column.prm with the given sphere radius):
+// 1. The coupled column (examples/coupled_column/column.prm with the given sphere radius,
+//    without gravity):
 //    the time of its step loop, DEM + FE + exchange, as run_coupled_scenario() reports it.
 // 2. DEM alone: the same lattice, contact law, damping and DEM step in a closed box of rigid
 //    walls, the spheres 0.1 % larger so that every lattice contact is active (the coupled
@@ -81,6 +82,9 @@ int main(int argc, char **argv)
   prm.parse_input(argv[1], "", /*skip_undefined=*/true);
   coupling::CoupledParameters p;
   p.parse(prm);
+  // The load phase only: no gravity, so no settling before it.
+  p.solid.gravity    = 0.;
+  p.settling_time    = 0.;
   p.sphere_radius    = argc > 2 ? std::atof(argv[2]) : 0.005;
   p.end_time         = argc > 3 ? std::atof(argv[3]) : 0.03;
   p.vtu_interval     = 0.;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Cost of a coupled run (issue 7): the coupled column of examples/coupled_column/ with 4000
-# spheres (r = 5 mm, 31 DEM steps per FE step) for 30 ms, one thread.
+# spheres (r = 5 mm, 31 DEM steps per FE step) for 30 ms without gravity (no settling), one thread.
 #  1. The split: the exchange must cost <= 5 % of the DEM time.
 #  2. The overhead (bench/coupled_overhead.cc): the coupled run must not cost more than 10 %
 #     over DEM alone (the same lattice in a rigid box) plus FE alone (the same FE domain).
@@ -19,6 +19,8 @@ sed -e "s|set Sphere radius        = 0.01|set Sphere radius = ${RADIUS:-0.005}|"
     -e "s|set Directory        = output/coupled_column|set Directory = $work/out|" \
     -e "s|set End time    = 0.06|set End time = 0.03|" \
     -e "s|set VTU interval     = 0.005|set VTU interval = 0|" \
+    -e "s|set Gravity         = 9.81|set Gravity = 0|" \
+    -e "s|set Settling time = 0.2|set Settling time = 0|" \
     "$root/examples/coupled_column/column.prm" > "$work/column.prm"
 OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 "$build/apps/interlock" "$work/column.prm" | grep -E "spheres|N  |time:"
 line=$(grep "time:" "$work/out/summary.txt")

@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
 """Plot a coupled DEM-FE run: settlement and interface forces against time.
 
-    /usr/bin/python3 examples/coupled_column/plot_coupled_column.py OUTPUT_DIRECTORY [H M AREA]
+    /usr/bin/python3 examples/coupled_column/plot_coupled_column.py OUTPUT_DIRECTORY [H M AREA [P0 RHO]]
 
 OUTPUT_DIRECTORY is Coupled/Output/Directory (it holds monitors.csv). With the subgrade's
 thickness H (m), its constrained modulus M (Pa) and the loaded area (m^2), the closed form
-q(t) H / M of the subgrade's settlement is drawn too. Writes coupled_column.png there.
+q(t) H / M of the subgrade's settlement is drawn too; with gravity, give also the weight per
+area of what rests on the subgrade P0 (Pa: the FE layer and the grains above it) and the
+subgrade's density RHO (kg/m^3): the closed form adds f(t) (P0 H + RHO g H^2 / 2) / M, f the
+gravity factor of the settling (negative times). Writes coupled_column.png there.
 """
 import csv
 import os
@@ -25,7 +28,7 @@ def read_monitors(path):
 
 
 def main():
-    if len(sys.argv) not in (2, 5):
+    if len(sys.argv) not in (2, 5, 7):
         sys.exit(__doc__)
     directory = sys.argv[1]
     path = os.path.join(directory, "monitors.csv")
@@ -38,27 +41,33 @@ def main():
     top.plot(t, m["surface_settlement_mm"], label="top surface (centre)")
     top.plot(t, m["roof_settlement_mm"], label="DEM zone roof (mean)")
     top.plot(t, m["floor_settlement_mm"], label="DEM zone floor = subgrade top (mean)")
-    if len(sys.argv) == 5:
+    if len(sys.argv) >= 5:
         h, modulus, area = (float(x) for x in sys.argv[2:5])
-        closed = [1e3 * (-load / area) * h / modulus for load in m["surface_load_z_N"]]
-        top.plot(t, closed, "k:", label="q H / M of the subgrade (closed form)")
+        p0, rho = (float(x) for x in sys.argv[5:7]) if len(sys.argv) == 7 else (0.0, 0.0)
+        own = (p0 * h + 0.5 * rho * 9.81 * h * h) / modulus
+        factor = m.get("gravity_factor", [0.0] * len(t))
+        closed = [1e3 * (f * own + (-load / area) * h / modulus) for f, load in zip(factor, m["surface_load_z_N"])]
+        label = "(f P0 H + f rho g H^2/2 + q H) / M" if rho > 0 else "q H / M"
+        top.plot(t, closed, "k:", label=label + " of the subgrade (closed form)")
     top.set_ylabel("settlement (mm)")
-    top.legend(loc="lower right", fontsize=8)
+    top.legend(loc="upper left", fontsize=8)
     top.grid(alpha=0.3)
 
     middle.plot(t, [-x for x in m["surface_load_z_N"]], label="surface load (down)")
     middle.plot(t, [-x for x in m["floor_force_z_N"]], label="grains on the zone floor (down)")
     middle.plot(t, m["roof_force_z_N"], "--", label="grains on the zone roof (up)")
     middle.plot(t, m["dem_wall_force_z_N"], label="sum over all FE faces (z)")
+    if "support_reaction_z_N" in m:
+        middle.plot(t, m["support_reaction_z_N"], label="FE base reaction (up)")
     middle.set_ylabel("force (N)")
     middle.legend(loc="upper right", fontsize=8)
     middle.grid(alpha=0.3)
 
-    bottom.plot(t, m["load_work_J"], label="work of the surface load")
+    bottom.plot(t, m["load_work_J"], label="work of the loads (surface, FE weight)")
     bottom.plot(t, m["fe_interface_work_J"], label="interface work on the FE")
     bottom.plot(t, m["dem_interface_work_J"], "--", label="DEM work on the FE faces")
     bottom.plot(t, m["interface_energy_error_J"], label="interface energy error")
-    bottom.set_xlabel("time (ms)")
+    bottom.set_xlabel("time (ms; before 0: settling under gravity)")
     bottom.set_ylabel("energy (J)")
     bottom.legend(loc="upper left", fontsize=8)
     bottom.grid(alpha=0.3)

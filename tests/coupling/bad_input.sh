@@ -31,9 +31,9 @@ case_ dem_step_above_critical "error: Coupled/Coupling/Sub-steps = 5 gives a DEM
 case_ consistent_mass "Coupled/FE domain/Time/Mass matrix = consistent" \
   "s|set Mass matrix = lumped|set Mass matrix = consistent|"
 case_ gravity_without_settling "Coupled/FE domain/Load/Gravity = 9.81 m/s^2 needs Coupling/Settling time > 0" \
-  "s|set Gravity         = 0|set Gravity = 9.81|"
+  "s|set Settling time = 0.2|set Settling time = 0|"
 case_ negative_settling_time "Coupled/Coupling/Settling time = -0.1 s: must be >= 0" \
-  "s|set End time    = 0.06|set End time = 0.06\n    set Settling time = -0.1|"
+  "s|set Settling time = 0.2|set Settling time = -0.1|"
 case_ unknown_boundary_id "Coupled/Coupling/Boundary id = 7: the FE mesh has no face with boundary id 7" \
   "s|set Boundary id = 6|set Boundary id = 7|"
 case_ faces_not_the_zone "Coupled/Coupling/Boundary id = 5: its FE faces span [0, 0.2] x [0, 0.2]" \
