@@ -10,10 +10,13 @@
 //    walls, the spheres 0.1 % larger so that every lattice contact is active (the coupled
 //    lattice is loaded), for the same number of DEM steps, fused in one run_steps() (and, for
 //    comparison, one step per call, as the coupled run makes them).
+//    And DEM alone against the coupled run's own walls (the FE faces as triangles held
+//    still): what the triangulated boundary costs by itself.
 // 3. FE alone: the same FE domain and load, the same number of Newmark steps, no DEM.
 // Best of two runs each. One thread, one rank.
 
 #include <coupling/coupled_scenario.h>
+#include <coupling/interface.h>
 #include <dem/simulation.h>
 #include <dem/wall.h>
 #include <fem/elastic_solid.h>
@@ -56,6 +59,29 @@ namespace
     return seconds_since(t0);
   }
 
+  // DEM alone against the coupled run's own walls: the FE faces of the zone as deformable
+  // triangles held still (Interface::add_walls on the undeformed mesh), the rigid side walls
+  // of the column's zone, the same lattice and steps. What separates the coupling's cost
+  // from the cost of a triangulated boundary.
+  double dem_alone_fe_walls(const coupling::CoupledParameters &p, const double dt, const std::uint64_t steps)
+  {
+    fem::ElasticSolid solid(p.solid, MPI_COMM_SELF);
+    solid.setup();
+    coupling::Interface                    interface(solid, p.boundary_id, MPI_COMM_SELF);
+    const std::unique_ptr<dem::Simulation> sim  = coupling::make_zone_dem(p, 1.001);
+    const fem::Box3                       &zone = *p.solid.domain.dem_zone;
+    const std::vector<dem::Wall> box = dem::box_walls({zone.lower[0], zone.lower[1], zone.lower[2]},
+                                                      {zone.upper[0], zone.upper[1], zone.upper[2]});
+    for (unsigned int k = 0; k < 4; ++k) // -x, +x, -y, +y: the column's zone spans its width
+      sim->walls().push_back(box[k]);
+    interface.add_walls(sim.get());
+    sim->setup();
+    sim->set_time_step(dt);
+    const Clock::time_point t0 = Clock::now();
+    sim->run_steps(steps);
+    return seconds_since(t0);
+  }
+
   double fe_alone(const coupling::CoupledParameters &p, const unsigned int steps)
   {
     fem::ElasticSolid solid(p.solid, MPI_COMM_SELF);
@@ -91,7 +117,7 @@ int main(int argc, char **argv)
   p.monitor_interval = 1000000;
   p.output_directory = (std::filesystem::temp_directory_path() / "interlock_coupled_overhead").string();
 
-  double coupled = 1e300, dem = 1e300, dem_single = 1e300, fe = 1e300;
+  double coupled = 1e300, dem = 1e300, dem_single = 1e300, dem_triangles = 1e300, fe = 1e300;
   coupling::CoupledResult r;
   for (int repeat = 0; repeat < 2; ++repeat)
   {
@@ -101,6 +127,7 @@ int main(int argc, char **argv)
     const std::uint64_t steps = std::uint64_t(r.fe_steps) * r.sub_steps;
     dem        = std::min(dem, dem_alone(p, r.dem_time_step, steps, steps));
     dem_single = std::min(dem_single, dem_alone(p, r.dem_time_step, steps, 1));
+    dem_triangles = std::min(dem_triangles, dem_alone_fe_walls(p, r.dem_time_step, steps));
     fe      = std::min(fe, fe_alone(p, r.fe_steps));
   }
   std::filesystem::remove_all(p.output_directory);
@@ -110,7 +137,10 @@ int main(int argc, char **argv)
   std::printf("coupled step loop %.3f s (DEM %.3f, FE %.3f, exchange %.3f); DEM alone %.3f s (%.3f s one step per "
               "call), FE alone %.3f s\n",
               coupled, r.dem_seconds, r.fe_seconds, r.exchange_seconds, dem, dem_single, fe);
+  std::printf("DEM alone against the coupled run's walls (FE faces as still triangles, rigid sides) %.3f s\n",
+              dem_triangles);
   std::printf("RESULT coupled / (DEM alone + FE alone) = %.3f (target <= 1.10); exchange / DEM = %.2f %%\n",
               coupled / (dem + fe), 100. * r.exchange_seconds / r.dem_seconds);
+  std::printf("RESULT coupled / (DEM alone with the same walls + FE alone) = %.3f\n", coupled / (dem_triangles + fe));
   return 0;
 }
