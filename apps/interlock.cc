@@ -137,6 +137,7 @@ int main(int argc, char **argv)
     {
       interlock::coupling::CoupledParameters parameters;
       parameters.parse(prm);
+      parameters.input_directory = std::filesystem::path(file).parent_path().string();
       if (check_only)
       {
         if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)

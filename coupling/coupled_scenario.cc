@@ -4,6 +4,7 @@
 #include <dem/contact_model.h>
 #include <dem/format.h>
 #include <dem/output.h>
+#include <dem/particle_io.h>
 #include <dem/progress.h>
 #include <dem/run_directory.h>
 #include <dem/simulation.h>
@@ -102,12 +103,17 @@ namespace interlock::coupling
       prm.leave_subsection();
 
       prm.enter_subsection("DEM zone");
-      prm.declare_entry("Packing", "simple cubic", dealii::Patterns::Selection("simple cubic"),
-                        "How the zone (FE domain/Mesh/DEM zone) is filled: a simple cubic lattice of "
-                        "equal spheres touching each other and the zone's faces (each side a whole "
-                        "number of diameters). Under load along an axis its constrained modulus is "
-                        "k_n / (2 r).");
-      prm.declare_entry("Sphere radius", "0.01", Double(), "Radius of the spheres (m).");
+      prm.declare_entry("Packing", "simple cubic", dealii::Patterns::Selection("simple cubic|file"),
+                        "How the zone (FE domain/Mesh/DEM zone) is filled. simple cubic: a lattice of "
+                        "equal spheres of Sphere radius touching each other and the zone's faces (each "
+                        "side a whole number of diameters); under load along an axis its constrained "
+                        "modulus is k_n / (2 r). file: the spheres of Sphere file.");
+      prm.declare_entry("Sphere file", "", dealii::Patterns::Anything(),
+                        "With Packing = file: a CSV with a header naming x, y, z, radius (m) and "
+                        "optionally vx, vy, vz (m/s), one sphere per row (a packing from another code "
+                        "or scan). Relative to the .prm file's folder. Every sphere must lie in the "
+                        "zone (reaching into a face by at most 5 % of its radius).");
+      prm.declare_entry("Sphere radius", "0.01", Double(), "Radius of the lattice's spheres (m).");
       prm.declare_entry("Density", "2650", Double(), "Density of the spheres (kg/m^3).");
       prm.declare_entry("Normal stiffness", "1e6", Double(), "Linear contact k_n (N/m), spheres and walls.");
       prm.declare_entry("Tangential stiffness", "5e5", Double(), "Linear contact k_t (N/m).");
@@ -165,6 +171,8 @@ namespace interlock::coupling
       prm.leave_subsection();
 
       prm.enter_subsection("DEM zone");
+      packing              = prm.get("Packing");
+      sphere_file          = prm.get("Sphere file");
       sphere_radius        = prm.get_double("Sphere radius");
       density              = prm.get_double("Density");
       normal_stiffness     = prm.get_double("Normal stiffness");
@@ -250,11 +258,21 @@ namespace interlock::coupling
                 dealii::ExcMessage(path + "Coupling/(End time + Settling time) / FE domain/Time/Time step exceeds "
                                           "1e7 FE steps."));
     AssertThrow(!output_directory.empty(), dealii::ExcMessage(path + "Output/Directory must not be empty."));
-    const fem::Box3 &z = *solid.domain.dem_zone;
-    const double     d = 2. * sphere_radius;
-    lattice_count(z.upper[0] - z.lower[0], d, 'x');
-    lattice_count(z.upper[1] - z.lower[1], d, 'y');
-    lattice_count(z.upper[2] - z.lower[2], d, 'z');
+    AssertThrow(packing == "simple cubic" || packing == "file",
+                dealii::ExcMessage(dz + "Packing = " + packing + ": choose simple cubic or file."));
+    if (packing == "file")
+    {
+      AssertThrow(!sphere_file.empty(),
+                  dealii::ExcMessage(dz + "Packing = file needs DEM zone/Sphere file (a CSV of x, y, z, radius)."));
+    }
+    else
+    {
+      const fem::Box3 &z = *solid.domain.dem_zone;
+      const double     d = 2. * sphere_radius;
+      lattice_count(z.upper[0] - z.lower[0], d, 'x');
+      lattice_count(z.upper[1] - z.lower[1], d, 'y');
+      lattice_count(z.upper[2] - z.lower[2], d, 'z');
+    }
   }
 
   std::unique_ptr<dem::Simulation> make_zone_dem(const CoupledParameters &p, const double radius_scale)
@@ -274,11 +292,48 @@ namespace interlock::coupling
     auto sim = std::make_unique<dem::Simulation>(dem::ContactModel::linear(sphere_law, wall_law), settings);
 
     const fem::Box3   &zone = *p.solid.domain.dem_zone;
+    const dem::Vec3    v{p.initial_velocity[0], p.initial_velocity[1], p.initial_velocity[2]};
+    if (p.packing == "file")
+    {
+      std::filesystem::path file(p.sphere_file);
+      if (file.is_relative() && !p.input_directory.empty())
+        file = std::filesystem::path(p.input_directory) / file;
+      std::vector<dem::SphereSeed> seeds;
+      try
+      {
+        seeds = dem::read_spheres_csv(file.string());
+      }
+      catch (const std::exception &e)
+      {
+        AssertThrow(false, dealii::ExcMessage(path + "DEM zone/Sphere file: " + dem::user_message(e)));
+      }
+      AssertThrow(!seeds.empty(), dealii::ExcMessage(path + "DEM zone/Sphere file '" + file.string() + "' holds no sphere."));
+      for (std::size_t k = 0; k < seeds.size(); ++k)
+      {
+        const dem::SphereSeed &s = seeds[k];
+        const double           r = radius_scale * s.radius;
+        // How far the sphere reaches out of the zone, beyond the allowed initial overlap.
+        const double allowed = sim->settings().max_initial_overlap * r;
+        for (unsigned int a = 0; a < 3; ++a)
+          for (const bool upper : {false, true})
+          {
+            const double out = upper ? s.position[a] + r - zone.upper[a] : zone.lower[a] - (s.position[a] - r);
+            AssertThrow(out <= allowed,
+                        dealii::ExcMessage(path + "DEM zone/Sphere file '" + file.string() + "': the sphere of data row " + std::to_string(k + 1) +
+                                           " at (" + dem::fmt(s.position.x) + ", " +
+                                           dem::fmt(s.position.y) + ", " + dem::fmt(s.position.z) + ") m, r = " + dem::fmt(r) +
+                                           " m, reaches " + dem::fmt(out) + " m out of the DEM zone " + box_text(zone) +
+                                           " through its " + (upper ? "+" : "-") + "xyz"[a] +
+                                           " face (5 % of r is allowed). Every sphere must lie in FE domain/Mesh/DEM zone."));
+          }
+        sim->spheres().add(sim->spheres().size(), s.position, r, p.density, v + s.velocity);
+      }
+      return sim;
+    }
     const double       d    = 2. * p.sphere_radius;
     const unsigned int nx   = lattice_count(zone.upper[0] - zone.lower[0], d, 'x');
     const unsigned int ny   = lattice_count(zone.upper[1] - zone.lower[1], d, 'y');
     const unsigned int nz   = lattice_count(zone.upper[2] - zone.lower[2], d, 'z');
-    const dem::Vec3    v{p.initial_velocity[0], p.initial_velocity[1], p.initial_velocity[2]};
     for (unsigned int k = 0; k < nz; ++k)
       for (unsigned int j = 0; j < ny; ++j)
         for (unsigned int i = 0; i < nx; ++i)

@@ -40,7 +40,18 @@ namespace interlock::coupling
      * axis, with the lattice axes on the box, each column of spheres is a chain of springs:
      * the zone's constrained modulus is k_n / (2 r) (verification.md's equivalent continuum).
      */
-    double sphere_radius        = 0.01;  ///< m
+    /** "simple cubic" (the lattice below) or "file" (sphere_file). */
+    std::string packing = "simple cubic";
+    /**
+     * With packing "file": a CSV of the spheres, x, y, z, radius (m) and optionally vx, vy, vz
+     * (m/s), as dem::read_spheres_csv() reads it; a relative path is taken from
+     * input_directory. Every sphere must lie in the zone (it may reach into a face by the
+     * DEM's allowed initial overlap, 5 % of its radius).
+     */
+    std::string sphere_file;
+    /** Folder for relative file names (`interlock` sets the .prm file's). */
+    std::string input_directory;
+    double sphere_radius        = 0.01;  ///< m (simple cubic)
     double density              = 2650.; ///< kg/m³
     double normal_stiffness     = 1e6;   ///< k_n, N/m (sphere–sphere and sphere–wall)
     double tangential_stiffness = 5e5;   ///< k_t, N/m
@@ -146,8 +157,10 @@ namespace interlock::coupling
 
   /**
    * The DEM of the zone without its walls: the contact laws and settings of @p parameters and
-   * the simple cubic lattice filling Mesh/DEM zone, spheres of @p radius_scale × Sphere radius
-   * moving at Initial velocity. The caller adds the walls and sets the time step.
+   * its packing — the simple cubic lattice filling Mesh/DEM zone, or the spheres of the sphere
+   * file (throws naming it and the first sphere outside the zone) — with radii scaled by
+   * @p radius_scale, moving at Initial velocity (plus a file's own velocities). The caller
+   * adds the walls and sets the time step.
    */
   std::unique_ptr<dem::Simulation> make_zone_dem(const CoupledParameters &parameters, double radius_scale = 1.);
 

@@ -1,4 +1,5 @@
 #include <dem/granular_box.h>
+#include <dem/format.h>
 #include <dem/run_directory.h>
 #include <dem/measurements.h>
 #include <dem/output.h>
@@ -167,7 +168,14 @@ namespace interlock::dem
       fs::path file(p.csv_file);
       if (file.is_relative() && !input_directory.empty())
         file = fs::path(input_directory) / file;
-      seeds = read_spheres_csv(file.string());
+      try
+      {
+        seeds = read_spheres_csv(file.string());
+      }
+      catch (const std::exception &e)
+      {
+        AssertThrow(false, ExcMessage("Particles/CSV file: " + user_message(e)));
+      }
     }
 
     double r_min = seeds.front().radius;

@@ -19,7 +19,7 @@ namespace interlock::dem
   {
     std::ifstream in(path);
     AssertThrow(in, ExcMessage("Cannot open the sphere file '" + path +
-                               "' (Particles/CSV file): check the path; relative paths are taken "
+                               "': check the path; relative paths are taken "
                                "from the .prm file's folder."));
     std::string line;
     unsigned    line_no = 0;

@@ -48,5 +48,9 @@ case_ velocity_against_fixed_base "Coupled/Coupling/Initial velocity: the bottom
   "s|set End time    = 0.06|set End time = 0.06\n    set Initial velocity = 0, 0, 0.1|"
 case_ velocity_through_rigid_zone_wall "Coupled/Coupling/Initial velocity has the x component 0.1 m/s, but the zone's -x face is a rigid wall" \
   "s|set End time    = 0.06|set End time = 0.06\n    set Initial velocity = 0.1, 0, 0|;s|set X min  = roller|set X min = free|;s|set X max  = roller|set X max = free|;s|set Bottom = fixed|set Bottom = roller|"
+case_ file_packing_without_file "Coupled/DEM zone/Packing = file needs DEM zone/Sphere file" \
+  "s|set Packing              = simple cubic|set Packing = file|"
+case_ sphere_file_missing "Coupled/DEM zone/Sphere file: Cannot open the sphere file" \
+  "s|set Packing              = simple cubic|set Packing = file\n    set Sphere file = no_such_packing.csv|"
 
 finish "coupling.bad_input"

@@ -4,6 +4,7 @@
 // alone (MPI_COMM_SELF) and compares.
 
 #include <coupling/coupled_scenario.h>
+#include <dem/simulation.h>
 #include <fem/elastic_solid.h>
 
 #include "../fem/fem_test_helpers.h"
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -303,6 +305,62 @@ TEST(Coupled, SettlesUnderGravityAndCarriesItsWeightToTheBase)
          "load work %.4g J (< 1e-2) -> %s; DEM energy balance %.2e J\n",
          r.settled_dem_kinetic, r.settled_fe_kinetic, r.interface_energy_error, energy, r.load_work_gross,
          verdict(energy < 0.01), r.dem_energy_balance_error);
+}
+
+TEST(Coupled, APackingFromAFileRunsAsTheSamePackingBuiltIn)
+{
+  // The lattice written to a CSV (x, y, z, radius at 17 digits, in the lattice's order) and
+  // read back with Packing = file: the same spheres, so the same run, to the last bit.
+  coupling::CoupledParameters p = column("coupled_test_file_np" + std::to_string(n_ranks()));
+  p.end_time                    = 0.005;
+  std::ostringstream            log;
+  const coupling::CoupledResult lattice = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
+
+  const std::string csv = "coupled_test_file_np" + std::to_string(n_ranks()) + "_lattice.csv";
+  if (rank() == 0)
+  {
+    const std::unique_ptr<dem::Simulation> sim = coupling::make_zone_dem(p);
+    std::ofstream                          out(csv);
+    out << "# the column's lattice\nx,y,z,radius\n" << std::setprecision(17);
+    for (std::size_t i = 0; i < sim->spheres().size(); ++i)
+    {
+      const dem::Vec3 &x = sim->spheres().position[i];
+      out << x.x << ',' << x.y << ',' << x.z << ',' << sim->spheres().radius[i] << '\n';
+    }
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  p.packing          = "file";
+  p.sphere_file      = csv;
+  p.sphere_radius    = 0.0123; // unused with a file
+  p.output_directory += "_from_file";
+  const coupling::CoupledResult file = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
+  EXPECT_EQ(file.n_spheres, 500u);
+  EXPECT_EQ(file.floor_settlement, lattice.floor_settlement);
+  EXPECT_EQ(file.roof_settlement, lattice.roof_settlement);
+  EXPECT_EQ(file.dem_wall_force[2], lattice.dem_wall_force[2]);
+  report("coupling.file: 500 spheres from a CSV: floor settlement %.12g mm vs the built-in lattice's %.12g mm -> %s\n",
+         1e3 * file.floor_settlement, 1e3 * lattice.floor_settlement,
+         verdict(file.floor_settlement == lattice.floor_settlement));
+
+  // A sphere that reaches out of the zone is refused, naming the file and the row.
+  if (rank() == 0)
+  {
+    std::ofstream out(csv, std::ios::app);
+    out << "0.1,0.1,-0.095,0.01\n"; // its centre 5 mm above the roof
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  try
+  {
+    coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
+    ADD_FAILURE() << "a sphere outside the zone was accepted";
+  }
+  catch (const std::exception &e)
+  {
+    // deal.II wraps its messages: compare with the whitespace collapsed.
+    const std::string what = std::regex_replace(std::string(e.what()), std::regex("\\s+"), " ");
+    EXPECT_NE(what.find("DEM zone/Sphere file '" + csv + "': the sphere of data row 501"), std::string::npos) << what;
+    EXPECT_NE(what.find("through its +z face"), std::string::npos) << what;
+  }
 }
 
 TEST(Coupled, TwoRanksGiveTheResultOfOne)
