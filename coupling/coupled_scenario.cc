@@ -730,8 +730,8 @@ namespace interlock::coupling
           const double weight = result.fe_weight + result.dem_weight;
           auto balance_line = [&](const char *when, const double support, const double rigid, const double load) {
             const double carried = support + rigid;
-            s << "  " << when << dem::fmt(support, "%.10g") << " N supports + " << dem::fmt(rigid, "%.6g")
-              << " N rigid zone walls against " << dem::fmt(weight + load, "%.10g") << " N weight and load: "
+            s << "  " << when << dem::fmt(support, "%.10g") << " N by the supports and " << dem::fmt(rigid, "%.3g")
+              << " N by the rigid zone walls against " << dem::fmt(weight + load, "%.10g") << " N weight and load: "
               << dem::fmt((carried - weight - load) / (weight + load), "%.3g") << " (relative)\n";
           };
           s << "  weight: FE " << dem::fmt(result.fe_weight, "%.10g") << " N, grains " << dem::fmt(result.dem_weight, "%.10g") << " N\n";
