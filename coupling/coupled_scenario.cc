@@ -307,7 +307,6 @@ namespace interlock::coupling
       {
         AssertThrow(false, dealii::ExcMessage(path + "DEM zone/Sphere file: " + dem::user_message(e)));
       }
-      AssertThrow(!seeds.empty(), dealii::ExcMessage(path + "DEM zone/Sphere file '" + file.string() + "' holds no sphere."));
       for (std::size_t k = 0; k < seeds.size(); ++k)
       {
         const dem::SphereSeed &s = seeds[k];

@@ -228,7 +228,7 @@ namespace interlock::dem
         << std::setprecision(6);
 
     const std::string dir = prm.simulation.output_directory;
-    start_run_directory(dir, {"series.csv.incomplete"}, used_parameters);
+    start_run_directory(dir, {"series.csv.incomplete", "spheres.csv"}, used_parameters);
 
     std::vector<std::string> columns = {"time_s", "step", "kinetic_J", "rotational_J", "gravitational_J",
                                         "elastic_J", "friction_J", "viscous_J", "local_damping_J",
@@ -315,6 +315,14 @@ namespace interlock::dem
     summary.wall_seconds = progress.elapsed_seconds();
     summary.ns_per_particle_step = 1e9 * summary.wall_seconds / (double(n_steps) * summary.n_spheres);
     summary.output_directory = dir;
+
+    // The final packing, for a coupled DEM zone (Packing = file) or another code.
+    std::vector<SphereSeed> packing(sim->spheres().size());
+    for (std::size_t i = 0; i < packing.size(); ++i)
+      packing[i] = {sim->spheres().position[i], sim->spheres().radius[i], sim->spheres().velocity[i]};
+    write_spheres_csv((fs::path(dir) / "spheres.csv").string(), packing,
+                      "granular box at t = " + fmt(sim->time()) + " s: " + std::to_string(packing.size()) +
+                        " spheres (m, m/s)");
 
     std::ofstream out(fs::path(dir) / "summary.txt");
     std::ostringstream text;

@@ -40,8 +40,9 @@ namespace interlock::dem
 
   /**
    * Run the granular-box scenario: build, set up (all checks before anything is written), then
-   * time-step to Simulation/End time writing series.csv, particles.pvd/walls.pvd snapshots and
-   * summary.txt into Simulation/Output directory. A run that fails part-way renames its series
+   * time-step to Simulation/End time writing series.csv, particles.pvd/walls.pvd snapshots,
+   * spheres.csv (the final packing, as read_spheres_csv() reads it) and summary.txt into
+   * Simulation/Output directory. A run that fails part-way renames its series
    * files to *.incomplete and writes FAILED.txt with the reason, then rethrows.
    * @param used_parameters text written to used_parameters.prm (the parameters as parsed)
    */

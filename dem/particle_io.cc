@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <random>
 #include <sstream>
@@ -14,6 +15,17 @@
 namespace interlock::dem
 {
   using dealii::ExcMessage;
+
+  void write_spheres_csv(const std::string &path, const std::vector<SphereSeed> &spheres,
+                         const std::string &comment)
+  {
+    std::ofstream out(path);
+    out << "# " << comment << "\nx,y,z,radius,vx,vy,vz\n" << std::setprecision(17);
+    for (const SphereSeed &s : spheres)
+      out << s.position.x << ',' << s.position.y << ',' << s.position.z << ',' << s.radius << ','
+          << s.velocity.x << ',' << s.velocity.y << ',' << s.velocity.z << '\n';
+    AssertThrow(out, ExcMessage("Cannot write the sphere file '" + path + "'."));
+  }
 
   std::vector<SphereSeed> read_spheres_csv(const std::string &path)
   {

@@ -25,6 +25,15 @@ namespace interlock::dem
    */
   std::vector<SphereSeed> read_spheres_csv(const std::string &path);
 
+  /**
+   * Write @p spheres as read_spheres_csv() reads them (x, y, z, radius, vx, vy, vz at 17
+   * significant digits, so that they read back bitwise), under a '#' line @p comment: the
+   * hand-over of a packing to another run (a coupled DEM zone) or another code. Throws naming
+   * the file if it cannot be written.
+   */
+  void write_spheres_csv(const std::string &path, const std::vector<SphereSeed> &spheres,
+                         const std::string &comment);
+
   /** Spheres of @p radius on a simple cubic lattice of @p spacing, whole spheres inside @p region. */
   std::vector<SphereSeed> lattice_spheres(const Box &region, double radius, double spacing);
 

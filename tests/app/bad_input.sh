@@ -15,7 +15,7 @@ case_() {
   sed -e "s|OUT|$dir/out|" -e "$edit" "$here/base.prm" > "$dir/input.prm"
   if [[ $# -ge 5 ]]; then printf '%b' "$5" > "$dir/$4"; fi
   "$exe" "$dir/input.prm" > "$dir/stdout" 2> "$dir/stderr"
-  refused "$name" $? "$expect" "$dir/stderr" "$dir/out/summary.txt" "$dir/out/series.csv"
+  refused "$name" $? "$expect" "$dir/stderr" "$dir/out/summary.txt" "$dir/out/series.csv" "$dir/out/spheres.csv"
 }
 
 case_ negative_radius   "Particles/Radius"           's|set Radius          = 0.002|set Radius = -0.002|'

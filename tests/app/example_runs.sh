@@ -18,10 +18,16 @@ sed -e "s|OUT|$work/pour|" "$here/pour_short.prm" > "$work/pour.prm"
 "$exe" "$work/pour.prm" > "$work/log" 2>&1
 rc=$?
 check "short pour exits 0" test $rc -eq 0
-for f in series.csv particles.pvd walls.pvd used_parameters.prm summary.txt particles_00003.vtu; do
+for f in series.csv particles.pvd walls.pvd used_parameters.prm summary.txt particles_00003.vtu spheres.csv; do
   check "short pour wrote $f" test -s "$work/pour/$f"
 done
 check "series.csv header names units" grep -q '^time_s,step,kinetic_J' "$work/pour/series.csv"
+# The final packing, one row per sphere of the summary, as a Particles/Source = csv reads it.
+check "spheres.csv holds every sphere" python3 -c "
+import csv, re, sys
+rows = list(csv.DictReader(l for l in open('$work/pour/spheres.csv') if not l.startswith('#')))
+n = int(re.search(r'spheres +(\d+)', open('$work/pour/summary.txt').read()).group(1))
+sys.exit(0 if len(rows) == n and all(float(r['radius']) > 0 for r in rows) else 1)"
 check "VTU files are well-formed XML" python3 -c "
 import glob, sys, xml.etree.ElementTree as ET
 files = glob.glob('$work/pour/*.vtu') + glob.glob('$work/pour/*.pvd')

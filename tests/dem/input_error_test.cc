@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -59,6 +60,29 @@ TEST(ParticleInput, ReadsCsvWithOptionalVelocities)
   EXPECT_EQ(s[0].velocity.z, 0.); // vz without vx, vy: velocities need all three columns
   const auto v = read_spheres_csv(write_file("v.csv", "x,y,z,radius,vx,vy,vz\n0,0,0,0.001,1,2,3\n"));
   EXPECT_EQ(v[0].velocity.y, 2.);
+}
+
+TEST(ParticleInput, WrittenSpheresReadBackBitwise)
+{
+  // Values with no short decimal form: 17 digits must bring each double back exactly.
+  std::vector<SphereSeed> spheres = random_spheres({{0., 0., 0.}, {0.1, 0.1, 0.1}}, 50, 0.002, 0.005, 7);
+  for (std::size_t i = 0; i < spheres.size(); ++i)
+    spheres[i].velocity = {std::sqrt(2.) * i, -1. / 3., 1e-300 * i};
+  const auto path = std::filesystem::temp_directory_path() / "interlock_test_written.csv";
+  write_spheres_csv(path.string(), spheres, "a test packing");
+  const std::vector<SphereSeed> back = read_spheres_csv(path.string());
+  ASSERT_EQ(back.size(), spheres.size());
+  for (std::size_t i = 0; i < spheres.size(); ++i)
+  {
+    for (int d = 0; d < 3; ++d)
+    {
+      EXPECT_EQ(back[i].position[d], spheres[i].position[d]);
+      EXPECT_EQ(back[i].velocity[d], spheres[i].velocity[d]);
+    }
+    EXPECT_EQ(back[i].radius, spheres[i].radius);
+  }
+  EXPECT_NE(message_of([&] { write_spheres_csv("/nonexistent/dir/s.csv", spheres, ""); }).find("Cannot write the sphere file"),
+            std::string::npos);
 }
 
 TEST(ParticleInput, CsvErrorsNameFileLineAndColumn)
