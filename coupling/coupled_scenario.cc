@@ -364,13 +364,10 @@ namespace interlock::coupling
       const unsigned int settling_steps = p.settling_time > 0. ? static_cast<unsigned int>(std::ceil(p.settling_time / dt_fe - 1e-9)) : 0u;
       const double       start_time     = -(settling_steps * dt_fe);
       // Gravity's factor: a sin² ramp over the first half of settling, then 1.
-      const double ramp_time      = -0.5 * start_time;
-      auto         gravity_factor = [start_time, ramp_time](const double t) {
-        if (t >= start_time + ramp_time)
-          return 1.;
-        const double s = std::sin(0.5 * M_PI * std::max(t - start_time, 0.) / ramp_time);
-        return s * s;
-      };
+      fem::LoadHistory ramp;
+      ramp.kind           = fem::LoadHistory::Kind::ramp;
+      ramp.duration       = -0.5 * start_time;
+      auto gravity_factor = [ramp, start_time](const double t) { return ramp.value(t - start_time); };
       solid.reset_state(start_time);
       if (p.solid.gravity > 0.)
         solid.set_gravity_factor(gravity_factor);

@@ -16,17 +16,21 @@ namespace interlock::dem
   Simulation::Simulation(const ContactModel &contacts, const SimulationSettings &settings)
     : contacts_(contacts)
     , settings_(settings)
-    , gravity_of_material_(256, settings.gravity)
   {
     AssertThrow(settings.weight_factor.size() <= 256,
                 ExcMessage("SimulationSettings::weight_factor has more entries than materials (256)."));
     for (std::size_t m = 0; m < settings.weight_factor.size(); ++m)
-    {
       AssertThrow(settings.weight_factor[m] >= 0. && std::isfinite(settings.weight_factor[m]),
                   ExcMessage("The weight factor of material " + std::to_string(m) + " must be finite and >= 0, got " +
                              fmt(settings.weight_factor[m]) + "."));
-      gravity_of_material_[m] = settings.weight_factor[m] * settings.gravity;
-    }
+    update_gravity_of_material();
+  }
+
+  void Simulation::update_gravity_of_material()
+  {
+    gravity_of_material_.assign(256, settings_.gravity);
+    for (std::size_t m = 0; m < settings_.weight_factor.size(); ++m)
+      gravity_of_material_[m] = settings_.weight_factor[m] * settings_.gravity;
   }
 
   void Simulation::setup()
@@ -1440,8 +1444,7 @@ namespace interlock::dem
   {
     const double before = gravitational_energy();
     settings_.gravity   = gravity;
-    for (std::size_t m = 0; m < gravity_of_material_.size(); ++m)
-      gravity_of_material_[m] = (m < settings_.weight_factor.size() ? settings_.weight_factor[m] : 1.) * gravity;
+    update_gravity_of_material();
     initial_energy_ += gravitational_energy() - before;
   }
 

@@ -221,7 +221,6 @@ namespace interlock::dem
      * balance's reference with it, so that energy_balance_error() stays the integrator's.
      */
     void set_gravity(const Vec3 &gravity);
-    const Vec3 &gravity() const { return settings_.gravity; }
 
     /** Critical time step estimate (s) and a sentence saying where it comes from. */
     double      critical_time_step() const { return critical_step_; }
@@ -316,6 +315,8 @@ namespace interlock::dem
     double place_members(std::size_t c, bool move);
     /** Largest sphere displacement since the last rebuild (m). */
     double max_displacement() const;
+    /** gravity_of_material_ from settings_.gravity and settings_.weight_factor. */
+    void update_gravity_of_material();
     /** −Σ m g·x over free spheres and clumps (J). */
     double gravitational_energy() const;
     void estimate_critical_time_step();

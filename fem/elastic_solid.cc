@@ -956,10 +956,16 @@ namespace interlock::fem
           fe_values[u].get_function_symmetric_gradients(ghosted_displacement, strain);
           fe_values[u].get_function_symmetric_gradients(ghosted_geostatic_displacement, geostatic_strain);
           fe_values[u].get_function_symmetric_gradients(ghosted_velocity, strain_rate);
-          fe_values[u].get_function_values(ghosted_acceleration, a);
-          fe_values[u].get_function_values(ghosted_velocity, v);
-          cell->get_dof_values(ghosted_acceleration, cell_a);
-          cell->get_dof_values(ghosted_velocity, cell_v);
+          if (parameters.lumped_mass)
+            {
+              cell->get_dof_values(ghosted_acceleration, cell_a);
+              cell->get_dof_values(ghosted_velocity, cell_v);
+            }
+          else
+            {
+              fe_values[u].get_function_values(ghosted_acceleration, a);
+              fe_values[u].get_function_values(ghosted_velocity, v);
+            }
           cell_residual = 0.;
           for (unsigned int q = 0; q < n_q; ++q)
             {

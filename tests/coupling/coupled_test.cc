@@ -4,6 +4,7 @@
 // alone (MPI_COMM_SELF) and compares.
 
 #include <coupling/coupled_scenario.h>
+#include <dem/particle_io.h>
 #include <dem/simulation.h>
 #include <fem/elastic_solid.h>
 
@@ -14,7 +15,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iomanip>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -309,7 +309,7 @@ TEST(Coupled, SettlesUnderGravityAndCarriesItsWeightToTheBase)
 
 TEST(Coupled, APackingFromAFileRunsAsTheSamePackingBuiltIn)
 {
-  // The lattice written to a CSV (x, y, z, radius at 17 digits, in the lattice's order) and
+  // The lattice written to a CSV (dem::write_spheres_csv, in the lattice's order) and
   // read back with Packing = file: the same spheres, so the same run, to the last bit.
   coupling::CoupledParameters p = column("coupled_test_file_np" + std::to_string(n_ranks()));
   p.end_time                    = 0.005;
@@ -320,13 +320,10 @@ TEST(Coupled, APackingFromAFileRunsAsTheSamePackingBuiltIn)
   if (rank() == 0)
   {
     const std::unique_ptr<dem::Simulation> sim = coupling::make_zone_dem(p);
-    std::ofstream                          out(csv);
-    out << "# the column's lattice\nx,y,z,radius\n" << std::setprecision(17);
-    for (std::size_t i = 0; i < sim->spheres().size(); ++i)
-    {
-      const dem::Vec3 &x = sim->spheres().position[i];
-      out << x.x << ',' << x.y << ',' << x.z << ',' << sim->spheres().radius[i] << '\n';
-    }
+    std::vector<dem::SphereSeed>           lattice_spheres(sim->spheres().size());
+    for (std::size_t i = 0; i < lattice_spheres.size(); ++i)
+      lattice_spheres[i] = {sim->spheres().position[i], sim->spheres().radius[i], {}};
+    dem::write_spheres_csv(csv, lattice_spheres, "the column's lattice");
   }
   MPI_Barrier(MPI_COMM_WORLD);
   p.packing          = "file";
@@ -346,7 +343,7 @@ TEST(Coupled, APackingFromAFileRunsAsTheSamePackingBuiltIn)
   if (rank() == 0)
   {
     std::ofstream out(csv, std::ios::app);
-    out << "0.1,0.1,-0.095,0.01\n"; // its centre 5 mm above the roof
+    out << "0.1,0.1,-0.095,0.01,0,0,0\n"; // its centre 5 mm above the roof
   }
   MPI_Barrier(MPI_COMM_WORLD);
   try
