@@ -3,7 +3,10 @@
 # spheres (r = 5 mm, 31 DEM steps per FE step) for 30 ms without gravity (no settling), one thread.
 #  1. The split: the exchange must cost <= 5 % of the DEM time.
 #  2. The overhead (bench/coupled_overhead.cc): the coupled run must not cost more than 10 %
-#     over DEM alone (the same lattice in a rigid box) plus FE alone (the same FE domain).
+#     over DEM alone plus FE alone (the same FE domain). DEM alone three ways: the same lattice
+#     in a rigid box; against the coupled run's triangles held still; and driven by the FE,
+#     its triangles moved along the path they took in the coupled run (the same grains doing
+#     the same work: the bound is checked against this one).
 # Prints the times and two RESULT lines.
 #   bench/coupled_split.sh   (BUILD_DIR=build; RADIUS=0.005 to change the grain size)
 set -euo pipefail

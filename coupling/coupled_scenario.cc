@@ -343,7 +343,8 @@ namespace interlock::coupling
   }
 
   CoupledResult run_coupled_scenario(const CoupledParameters &p, const MPI_Comm comm,
-                                     const std::string &used_parameters, std::ostream &out)
+                                     const std::string &used_parameters, std::ostream &out,
+                                     const StepObserver &after_step)
   {
     p.check();
     const Clock::time_point start = Clock::now();
@@ -659,6 +660,8 @@ namespace interlock::coupling
         const double surface_work_now = solid.external_work() - interface.monitors().fe_work;
         result.load_work_gross += std::abs(surface_work_now - surface_work);
         surface_work = surface_work_now;
+        if (after_step)
+          after_step(root ? sim.get() : nullptr, solid);
 
         if (n % p.monitor_interval == 0 || n == result.fe_steps || n == settling_steps)
           monitor_row(m);

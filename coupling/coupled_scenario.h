@@ -12,6 +12,7 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -170,9 +171,13 @@ namespace interlock::coupling
    * staggered loop of Interface to end_time. Writes into output_directory:
    * used_parameters.prm; fe/solution.pvd (pvtu); dem/particles.pvd, dem/walls.pvd; coupled.pvd
    * (both on one time axis); monitors.csv; summary.txt last. Collective; the DEM runs on rank 0.
+   * @p after_step, if given, is called on every rank after each FE step (settling included)
+   * with the DEM (null off rank 0) and the FE solid, to observe the run; it must not change them.
    */
+  using StepObserver = std::function<void(const dem::Simulation *, const fem::ElasticSolid &)>;
   CoupledResult run_coupled_scenario(const CoupledParameters &parameters, MPI_Comm mpi_communicator,
-                                     const std::string &used_parameters, std::ostream &out);
+                                     const std::string &used_parameters, std::ostream &out,
+                                     const StepObserver &after_step = {});
 } // namespace interlock::coupling
 
 #endif

@@ -208,9 +208,21 @@ namespace interlock::coupling
           delta_rate_[i][d] += 0.5 * dt * (force_now_[i][d] - load_[i][d]) / mass_[i][d];
     };
     double dem_work = 0.;
+    // The second half of a sub-step, once its forces are known: the response's kick and the
+    // work with the forces at its end.
+    auto end_sub_step = [&]() {
+      gather_vertex_forces(simulation);
+      for (std::size_t i = 0; i < id_.size(); ++i)
+      {
+        response(i);
+        dem_work += 0.5 * dt * dot(force_now_[i], velocity[i]);
+      }
+    };
     gather_vertex_forces(simulation);
-    for (unsigned int s = 0; s < n_sub; ++s)
-    {
+    // Before each DEM step s: close step s − 1, then the walls' velocities over step s.
+    simulation->run_steps(n_sub, [&](const std::uint64_t s) {
+      if (s > 0)
+        end_sub_step();
       const double tau = (s + 1) * dt;
       for (std::size_t i = 0; i < id_.size(); ++i)
       {
@@ -223,14 +235,8 @@ namespace interlock::coupling
         dem_work += 0.5 * dt * dot(force_now_[i], velocity[i]);
       }
       set_wall_velocities(simulation, velocity);
-      simulation->run_steps(1);
-      gather_vertex_forces(simulation);
-      for (std::size_t i = 0; i < id_.size(); ++i)
-      {
-        response(i);
-        dem_work += 0.5 * dt * dot(force_now_[i], velocity[i]);
-      }
-    }
+    });
+    end_sub_step();
     monitors_.dem_work += dem_work;
   }
 

@@ -56,7 +56,7 @@ namespace interlock::coupling
    * Time stepping (staggered, DEM first; docs/coupling.md):
    *  1. begin_interval(): from the FE state at t^n each wall vertex is to follow the FE's
    *     predicted path u^n + τ v^n + ½ τ² a^n (the start mismatch taken up over the interval).
-   *  2. run_dem(): the N DEM sub-steps one at a time; on top of the prediction each vertex
+   *  2. run_dem(): the N DEM sub-steps, the walls set step by step; on top of the prediction each vertex
    *     answers the change of the grains' force with its FE nodal mass (m δ̈ = F − F̄^{n−1/2});
    *     the impulse on each vertex is accumulated (trapezoidal, as the velocity Verlet kicks).
    *  3. end_interval(): F̄ = impulse / Δt_F becomes the FE's vertex load, constant over the FE
@@ -96,9 +96,10 @@ namespace interlock::coupling
     void begin_interval(dem::Simulation *simulation, double dt_fe);
 
     /**
-     * Rank 0: the @p n_sub DEM sub-steps of the interval, one at a time. Each interface vertex
-     * follows the FE prediction plus its own response, with the FE's nodal mass m, to the
-     * change of the grains' force against the load the FE assumed:
+     * Rank 0: the @p n_sub DEM sub-steps of the interval, in one Simulation::run_steps() call
+     * that sets the walls before each step. Each interface vertex follows the FE prediction
+     * plus its own response, with the FE's nodal mass m, to the change of the grains' force
+     * against the load the FE assumed:
      * m δ̈ = F(t) − F̄^{n−1/2} (velocity Verlet, the DEM's step). That is how the FE node will
      * answer the new load over its step, so the walls and the FE stay together when the
      * grains' force changes within an FE step (with Time/Mass matrix = lumped, to second

@@ -1282,7 +1282,7 @@ namespace interlock::dem
 
   template <typename Law>
   void Simulation::advance(const std::vector<Law> &sphere_laws, const std::vector<Law> &wall_laws,
-                           const std::uint64_t n_steps)
+                           const std::uint64_t n_steps, const std::function<void(std::uint64_t)> *before_step)
   {
     if (n_steps == 0)
       return;
@@ -1321,6 +1321,8 @@ namespace interlock::dem
       std::any_of(walls_.begin(), walls_.end(), [](const Wall &w) { return w.deformable(); });
     for (std::uint64_t s = 0; s < n_steps; ++s)
     {
+      if (before_step)
+        (*before_step)(s);
       // Walls: servo velocities from the last forces, the work done on the spheres over this
       // step, then the move.
       apply_servos();
@@ -1400,11 +1402,17 @@ namespace interlock::dem
 
   void Simulation::run_steps(const std::uint64_t n_steps)
   {
+    run_steps(n_steps, {});
+  }
+
+  void Simulation::run_steps(const std::uint64_t n_steps, const std::function<void(std::uint64_t)> &before_step)
+  {
     AssertThrow(is_set_up_, ExcMessage("Simulation::setup() must be called before run_steps()."));
+    const std::function<void(std::uint64_t)> *callback = before_step ? &before_step : nullptr;
     if (contacts_.kind == ContactLawKind::linear)
-      advance(contacts_.linear_sphere, contacts_.linear_wall, n_steps);
+      advance(contacts_.linear_sphere, contacts_.linear_wall, n_steps, callback);
     else
-      advance(contacts_.hertz_sphere, contacts_.hertz_wall, n_steps);
+      advance(contacts_.hertz_sphere, contacts_.hertz_wall, n_steps, callback);
   }
 
   template <typename Law>

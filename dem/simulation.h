@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -204,6 +205,15 @@ namespace interlock::dem
     /** Advance @p n_steps time steps. Throws on a non-finite state, naming step and sphere. */
     void run_steps(std::uint64_t n_steps);
 
+    /**
+     * Advance @p n_steps time steps, calling @p before_step(s) at the start of each step s
+     * (0, 1, …), before the walls move: it may set wall velocities (a coupling driving the
+     * walls step by step) and read the walls' forces of the last step. The same steps as
+     * n_steps calls of run_steps(1) with the callback's work between them, the kicks fused
+     * (round-off differs).
+     */
+    void run_steps(std::uint64_t n_steps, const std::function<void(std::uint64_t)> &before_step);
+
     double        time() const { return time_; }
     std::uint64_t step_number() const { return step_; }
     std::uint64_t n_neighbor_rebuilds() const { return n_rebuilds_; }
@@ -271,7 +281,7 @@ namespace interlock::dem
   private:
     template <typename Law>
     void advance(const std::vector<Law> &sphere_laws, const std::vector<Law> &wall_laws,
-                 std::uint64_t n_steps);
+                 std::uint64_t n_steps, const std::function<void(std::uint64_t)> *before_step = nullptr);
     template <typename Law>
     double elastic_energy(const std::vector<Law> &sphere_laws, const std::vector<Law> &wall_laws) const;
     /** What the force pass does to velocities after the forces: nothing (setup), the second

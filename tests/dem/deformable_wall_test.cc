@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -77,6 +78,44 @@ TEST(DeformableWall, VertexForcesSplitTheForceAndCarryTheWallsWork)
   // The DEM's energy balance closes with it (trapezoidal work, to the time-integration error).
   const double dissipated = e.dissipated_friction + e.dissipated_viscous + std::abs(e.work_by_walls);
   EXPECT_LT(std::abs(sim.energy_balance_error()), 1e-3 * dissipated);
+}
+
+TEST(DeformableWall, WallsDrivenBeforeEachStepMatchOneStepPerCall)
+{
+  // The coupling sets the vertex velocities before every DEM step. In one run_steps(n,
+  // before_step) call (the kicks fused) the trajectory and the wall's impulse are those of n
+  // run_steps(1) calls with the same settings between them, to round-off (1e-12 relative).
+  auto velocities = [](const std::uint64_t s) {
+    const double a = 0.02 * std::sin(1e-3 * double(s)); // vertex speeds vary step by step
+    return std::array<Vec3, 3>{{Vec3{0., 0., a}, Vec3{0.01, 0., 0.5 * a}, Vec3{0., -0.01, 0.01}}};
+  };
+  const Wall     w        = Wall::deformable_triangle({0., 0., 0.}, {1., 0., 0.}, {0., 1., 0.}, "deformable");
+  Simulation     per_call = sphere_on_triangle(w);
+  Simulation     fused    = sphere_on_triangle(w);
+  const std::uint64_t n   = 5000;
+  std::uint64_t  calls    = 0;
+  for (std::uint64_t s = 0; s < n; ++s)
+  {
+    per_call.walls()[0].vertex_velocity = velocities(s);
+    per_call.run_steps(1);
+  }
+  fused.run_steps(n, [&](const std::uint64_t s) {
+    EXPECT_EQ(s, calls++);
+    fused.walls()[0].vertex_velocity = velocities(s);
+  });
+  EXPECT_EQ(calls, n);
+  const Vec3 dx = fused.spheres().position[0] - per_call.spheres().position[0];
+  const Vec3 dv = fused.spheres().velocity[0] - per_call.spheres().velocity[0];
+  const Vec3 di = fused.walls()[0].vertex_impulse[0] - per_call.walls()[0].vertex_impulse[0];
+  std::printf("deformable wall: driven in one call vs one step per call: |dx| = %.2e m, |dv| = %.2e m/s, "
+              "|d impulse| = %.2e N s (impulse %.6g N s)\n",
+              norm(dx), norm(dv), norm(di), norm(per_call.walls()[0].vertex_impulse[0]));
+  EXPECT_LT(norm(dx), 1e-12 * norm(per_call.spheres().position[0]));
+  EXPECT_LT(norm(dv), 1e-12 * norm(per_call.spheres().velocity[0]) + 1e-15);
+  EXPECT_LT(norm(di), 1e-12 * norm(per_call.walls()[0].vertex_impulse[0]));
+  EXPECT_GT(norm(per_call.walls()[0].vertex_impulse[0]), 0.);
+  EXPECT_NEAR(fused.energies().work_by_walls, per_call.energies().work_by_walls,
+              1e-12 * std::abs(per_call.energies().work_by_walls));
 }
 
 TEST(DeformableWall, ASphereOverASharedEdgeOrCornerTouchesOnce)
