@@ -3,6 +3,8 @@
 
 #include <dem/contact_model.h>
 #include <dem/format.h>
+#include <dem/geogrid.h>
+#include <dem/geogrid_model.h>
 #include <dem/output.h>
 #include <dem/particle_io.h>
 #include <dem/progress.h>
@@ -54,6 +56,51 @@ namespace interlock::coupling
                                      " diameters; the simple cubic lattice needs a whole number. Choose a "
                                      "radius that divides every side of Mesh/DEM zone into whole diameters."));
       return static_cast<unsigned int>(std::round(n));
+    }
+
+    // The simple cubic lattice around a geogrid: layers below and above the gap of the
+    // junction thickness t centred on DEM zone/Geogrid height (each a whole number of
+    // diameters), and the gap's bounds (m).
+    struct GeogridGap
+    {
+      unsigned int layers_below = 0, layers_above = 0;
+      double       lower = 0., upper = 0.;
+    };
+    GeogridGap zone_layers_around_geogrid(const CoupledParameters &p)
+    {
+      const dem::GeogridGeometry g = p.geogrid.geometry();
+      g.validate();
+      const fem::Box3 &zone = *p.solid.domain.dem_zone;
+      const double     t    = g.junction_sphere_diameter(), d = 2. * p.sphere_radius, h = p.geogrid_height;
+      const std::string at  = path + "DEM zone/Geogrid height = " + dem::fmt(h) + " m";
+      AssertThrow(h - 0.5 * t > zone.lower[2] && h + 0.5 * t < zone.upper[2],
+                  dealii::ExcMessage(at + ": the sheet (junctions " + dem::fmt(1e3 * t, "%.3g") +
+                                     " mm thick) must lie inside the DEM zone's z range [" + dem::fmt(zone.lower[2]) +
+                                     ", " + dem::fmt(zone.upper[2]) + "] m."));
+      GeogridGap gap;
+      gap.lower = h - 0.5 * t;
+      gap.upper = h + 0.5 * t;
+      const double below = (gap.lower - zone.lower[2]) / d, above = (zone.upper[2] - gap.upper) / d;
+      auto whole = [](const double n) { return std::abs(n - std::round(n)) < 1e-6 * std::max(1., n) && std::round(n) >= 1.; };
+      if (!whole(below) || !whole(above))
+      {
+        // The heights that would fit: the zone's height less the gap must be whole diameters.
+        const double n_total = (zone.upper[2] - zone.lower[2] - t) / d;
+        std::string  hint;
+        if (whole(n_total))
+          for (long k = 1; k < std::lround(n_total); ++k)
+            hint += (hint.empty() ? "" : ", ") + dem::fmt(zone.lower[2] + k * d + 0.5 * t);
+        AssertThrow(false,
+                    dealii::ExcMessage(at + ": the lattice below the sheet's gap is " + dem::fmt(below) + " and above it " +
+                                       dem::fmt(above) + " sphere diameters (" + dem::fmt(1e3 * d, "%.4g") +
+                                       " mm); each must be a whole number >= 1. " +
+                                       (hint.empty() ? "Make the zone's height a whole number of diameters plus the "
+                                                       "junction thickness " + dem::fmt(1e3 * t, "%.4g") + " mm."
+                                                     : "Choose Geogrid height = one of " + hint + " m.")));
+      }
+      gap.layers_below = static_cast<unsigned int>(std::lround(below));
+      gap.layers_above = static_cast<unsigned int>(std::lround(above));
+      return gap;
     }
 
     // A ParaView collection that shows the FE and the DEM on one time axis (parts of one block).
@@ -125,6 +172,21 @@ namespace interlock::coupling
       prm.declare_entry("Local damping", "0", Double(), "PFC local damping alpha in [0, 1).");
       prm.declare_entry("Time step safety", "0.2", Double(),
                         "The DEM step Delta t_F / Sub-steps must not exceed this times the critical step.");
+      prm.declare_entry("Reinforcement", "none", dealii::Patterns::Selection("none|geogrid"),
+                        "none, or geogrid: the sheet of subsection Geogrid (bonds of subsection Bond) "
+                        "across the zone in the plane z = Geogrid height. The simple cubic lattice "
+                        "leaves a gap of the junction thickness there; the layers below and above "
+                        "must each be a whole number of diameters.");
+      prm.declare_entry("Geogrid height", "0", Double(), "z of the geogrid's plane (m, model frame).");
+      prm.declare_entry("Geogrid normal stiffness", "1e6", Double(),
+                        "Normal spring of grain-geogrid and geogrid-geogrid contacts (N/m).");
+      prm.declare_entry("Geogrid tangential stiffness", "5e5", Double(), "Their tangential spring (N/m).");
+      prm.declare_entry("Geogrid friction", "0.5", Double(), "Their friction coefficient.");
+      prm.declare_entry("Geogrid mass scaling", "1", Double(),
+                        "Factor S >= 1 on the geogrid's density for a longer critical step (light rib "
+                        "spheres on stiff bonds set it); the geogrid keeps its true weight (g / S).");
+      dem::GeogridInputParameters::declare(prm);
+      dem::BondInputParameters::declare(prm);
       prm.leave_subsection();
 
       prm.enter_subsection("Coupling");
@@ -182,6 +244,14 @@ namespace interlock::coupling
       restitution          = prm.get_double("Restitution");
       local_damping        = prm.get_double("Local damping");
       time_step_safety     = prm.get_double("Time step safety");
+      reinforcement                = prm.get("Reinforcement");
+      geogrid_height               = prm.get_double("Geogrid height");
+      geogrid_normal_stiffness     = prm.get_double("Geogrid normal stiffness");
+      geogrid_tangential_stiffness = prm.get_double("Geogrid tangential stiffness");
+      geogrid_friction             = prm.get_double("Geogrid friction");
+      geogrid_mass_scaling         = prm.get_double("Geogrid mass scaling");
+      geogrid.parse(prm);
+      bond.parse(prm);
       prm.leave_subsection();
 
       prm.enter_subsection("Coupling");
@@ -271,7 +341,23 @@ namespace interlock::coupling
       const double     d = 2. * sphere_radius;
       lattice_count(z.upper[0] - z.lower[0], d, 'x');
       lattice_count(z.upper[1] - z.lower[1], d, 'y');
-      lattice_count(z.upper[2] - z.lower[2], d, 'z');
+      if (reinforcement == "none")
+        lattice_count(z.upper[2] - z.lower[2], d, 'z');
+    }
+    AssertThrow(reinforcement == "none" || reinforcement == "geogrid",
+                dealii::ExcMessage(dz + "Reinforcement = " + reinforcement + ": choose none or geogrid."));
+    if (reinforcement == "geogrid")
+    {
+      AssertThrow(packing == "simple cubic",
+                  dealii::ExcMessage(dz + "Reinforcement = geogrid needs Packing = simple cubic: a packing "
+                                          "from a file would have to leave room for the sheet, which is not "
+                                          "supported yet."));
+      AssertThrow(geogrid_mass_scaling >= 1. && std::isfinite(geogrid_mass_scaling),
+                  dealii::ExcMessage(dz + "Geogrid mass scaling = " + dem::fmt(geogrid_mass_scaling) + ": must be >= 1."));
+      AssertThrow(positive(geogrid_normal_stiffness) && geogrid_tangential_stiffness >= 0. && geogrid_friction >= 0.,
+                  dealii::ExcMessage(dz + "Geogrid normal stiffness must be > 0 N/m, Geogrid tangential stiffness "
+                                          "and Geogrid friction >= 0."));
+      zone_layers_around_geogrid(*this);
     }
   }
 
@@ -289,7 +375,21 @@ namespace interlock::coupling
     settings.local_damping    = p.local_damping;
     settings.time_step_safety = p.time_step_safety;
     settings.time_step        = 1e-300; // the caller sets it, once the critical step is known
-    auto sim = std::make_unique<dem::Simulation>(dem::ContactModel::linear(sphere_law, wall_law), settings);
+    dem::ContactModel contacts    = dem::ContactModel::linear(sphere_law, wall_law);
+    const bool        has_geogrid = p.reinforcement == "geogrid";
+    if (has_geogrid)
+    {
+      // Material 0 the grains, 1 the geogrid (its true weight under mass scaling).
+      dem::LinearSpring geo    = sphere_law;
+      geo.normal_stiffness     = p.geogrid_normal_stiffness;
+      geo.tangential_stiffness = p.geogrid_tangential_stiffness;
+      geo.friction             = p.geogrid_friction;
+      contacts.n_materials     = 2;
+      contacts.linear_sphere   = {sphere_law, geo, geo, geo};
+      contacts.linear_wall     = {wall_law, wall_law};
+      settings.weight_factor   = {1., 1. / p.geogrid_mass_scaling};
+    }
+    auto sim = std::make_unique<dem::Simulation>(contacts, settings);
 
     const fem::Box3   &zone = *p.solid.domain.dem_zone;
     const dem::Vec3    v{p.initial_velocity[0], p.initial_velocity[1], p.initial_velocity[2]};
@@ -332,13 +432,36 @@ namespace interlock::coupling
     const double       d    = 2. * p.sphere_radius;
     const unsigned int nx   = lattice_count(zone.upper[0] - zone.lower[0], d, 'x');
     const unsigned int ny   = lattice_count(zone.upper[1] - zone.lower[1], d, 'y');
-    const unsigned int nz   = lattice_count(zone.upper[2] - zone.lower[2], d, 'z');
-    for (unsigned int k = 0; k < nz; ++k)
+    // Layer centres: the whole zone, or below and above the geogrid's gap.
+    std::vector<double> layer_z;
+    if (!has_geogrid)
+      for (unsigned int k = 0, nz = lattice_count(zone.upper[2] - zone.lower[2], d, 'z'); k < nz; ++k)
+        layer_z.push_back(zone.lower[2] + (k + 0.5) * d);
+    else
+    {
+      const GeogridGap gap = zone_layers_around_geogrid(p);
+      for (unsigned int k = 0; k < gap.layers_below; ++k)
+        layer_z.push_back(zone.lower[2] + (k + 0.5) * d);
+      for (unsigned int k = 0; k < gap.layers_above; ++k)
+        layer_z.push_back(gap.upper + (k + 0.5) * d);
+    }
+    for (const double z : layer_z)
       for (unsigned int j = 0; j < ny; ++j)
         for (unsigned int i = 0; i < nx; ++i)
-          sim->spheres().add(sim->spheres().size(),
-                             {zone.lower[0] + (i + 0.5) * d, zone.lower[1] + (j + 0.5) * d, zone.lower[2] + (k + 0.5) * d},
+          sim->spheres().add(sim->spheres().size(), {zone.lower[0] + (i + 0.5) * d, zone.lower[1] + (j + 0.5) * d, z},
                              radius_scale * p.sphere_radius, p.density, v);
+    if (has_geogrid)
+    {
+      // The sheet over the zone's plan less a junction radius (no junction reaches a side),
+      // material 1, bond group 1, its global ids after the grains'.
+      const dem::GeogridGeometry g     = p.geogrid.geometry();
+      const double               inset = 0.5 * g.junction_sphere_diameter();
+      const dem::GeogridSheet    sheet = dem::build_geogrid_sheet(g, zone.lower[0] + inset, zone.upper[0] - inset,
+                                                                  zone.lower[1] + inset, zone.upper[1] - inset,
+                                                                  p.geogrid_height);
+      dem::add_geogrid(*sim, sheet, p.geogrid.density * p.geogrid_mass_scaling, sim->add_bond_law(p.bond.law()), 1,
+                       sim->spheres().size(), 1);
+    }
     return sim;
   }
 
@@ -437,7 +560,7 @@ namespace interlock::coupling
       // --- DEM (rank 0) -------------------------------------------------------------------
       std::unique_ptr<dem::Simulation> sim;
       std::array<double, 3>            steps{}; // N, Δt_D, critical
-      std::uint64_t                    n_spheres = 0;
+      std::uint64_t                    n_spheres = 0, n_geogrid_spheres = 0;
       std::string                      dem_error;
       if (root)
         try
@@ -446,8 +569,13 @@ namespace interlock::coupling
         n_spheres = sim->spheres().size();
         if (p.solid.gravity > 0.)
           sim->set_gravity({0., 0., -p.solid.gravity * gravity_factor(start_time)});
+        const std::vector<double> &weight_factor = sim->settings().weight_factor;
         for (std::size_t i = 0; i < n_spheres; ++i)
-          result.dem_weight += sim->spheres().mass[i] * p.solid.gravity;
+        {
+          const std::uint8_t m = sim->spheres().material[i];
+          n_geogrid_spheres += m == 1;
+          result.dem_weight += sim->spheres().mass[i] * p.solid.gravity * (m < weight_factor.size() ? weight_factor[m] : 1.);
+        }
 
         const dem::Vec3         lo{zone.lower[0], zone.lower[1], zone.lower[2]}, hi{zone.upper[0], zone.upper[1], zone.upper[2]};
         const std::vector<dem::Wall> box_walls = dem::box_walls(lo, hi); // -x, +x, -y, +y, -z, +z
@@ -563,6 +691,10 @@ namespace interlock::coupling
 
       if (root)
         out << "Coupled DEM-FE: " << n_spheres << " spheres in the zone " << box_text(zone) << ", "
+            << (p.reinforcement == "geogrid"
+                  ? "of them " + std::to_string(n_geogrid_spheres) + " of the geogrid " + p.geogrid.geometry().name +
+                      " (" + std::to_string(sim->bonds().size()) + " bonds) at z = " + dem::fmt(p.geogrid_height) + " m, "
+                  : std::string())
             << interface.n_faces() << " FE faces as " << 2 * interface.n_faces() << " DEM triangles, "
             << rigid_faces.size() << " rigid zone walls; FE " << result.n_fe_dofs << " dofs on "
             << dealii::Utilities::MPI::n_mpi_processes(comm) << " rank(s).\n"

@@ -5,6 +5,7 @@
 // exchanging boundary forces and displacements every FE step through coupling::Interface.
 // A library function: the `interlock` executable (Scenario = coupled) and the tests call it.
 
+#include <dem/geogrid_tensile.h>
 #include <fem/elastic_solid.h>
 
 #include <deal.II/base/parameter_handler.h>
@@ -61,6 +62,23 @@ namespace interlock::coupling
     double restitution          = 0.5;   ///< of the contact dashpots
     double local_damping        = 0.;    ///< PFC local damping α
     double time_step_safety     = 0.2;   ///< Δt_D <= this × critical step
+    /**
+     * "none", or "geogrid": a geogrid sheet (subsections DEM zone/Geogrid and Bond, as in the
+     * direct shear and tensile scenarios) across the zone in the plane z = geogrid_height,
+     * covering the zone's x–y extent less a junction radius. The simple cubic lattice then
+     * leaves a gap of the junction thickness there: the layers below and above must each be a
+     * whole number of diameters. Grain–geogrid and geogrid–geogrid contacts use the geogrid
+     * springs and friction; geogrid–wall contacts the wall's law.
+     */
+    std::string                 reinforcement = "none";
+    double                      geogrid_height = 0.;                  ///< m
+    dem::GeogridInputParameters geogrid;                              ///< DEM zone/Geogrid
+    dem::BondInputParameters    bond;                                 ///< DEM zone/Bond
+    double                      geogrid_normal_stiffness     = 1e6;   ///< N/m
+    double                      geogrid_tangential_stiffness = 5e5;   ///< N/m
+    double                      geogrid_friction             = 0.5;
+    /** Factor S on the geogrid's density (critical step × √S); its weight stays true (g / S). */
+    double                      geogrid_mass_scaling = 1.;
 
     /** Subsection Coupling. */
     unsigned int boundary_id = 6;     ///< FE faces that are DEM walls

@@ -53,4 +53,13 @@ case_ file_packing_without_file "Coupled/DEM zone/Packing = file needs DEM zone/
 case_ sphere_file_missing "Coupled/DEM zone/Sphere file: Cannot open the sphere file" \
   "s|set Packing              = simple cubic|set Packing = file\n    set Sphere file = no_such_packing.csv|"
 
+# A geogrid in the column's zone (0.1 m = 5 diameters): the sheet's gap leaves no whole layers.
+geogrid="s|set Local damping        = 0.3|set Local damping = 0.3\n    set Reinforcement = geogrid\n    set Geogrid height = -0.15\n    subsection Geogrid\n      set Preset = BG1\n    end|"
+case_ geogrid_layers_not_whole "Coupled/DEM zone/Geogrid height = -0.15 m: the lattice below the sheet's gap is" "$geogrid"
+case_ geogrid_outside_zone "Coupled/DEM zone/Geogrid height = -0.05 m: the sheet" "$geogrid;s|set Geogrid height = -0.15|set Geogrid height = -0.05|"
+case_ geogrid_with_file_packing "Coupled/DEM zone/Reinforcement = geogrid needs Packing = simple cubic" \
+  "$geogrid;s|set Packing              = simple cubic|set Packing = file\n    set Sphere file = p.csv|"
+case_ geogrid_mass_scaling_below_one "Coupled/DEM zone/Geogrid mass scaling = 0.5: must be >= 1" \
+  "$geogrid;s|set Geogrid height = -0.15|set Geogrid height = -0.15\n    set Geogrid mass scaling = 0.5|"
+
 finish "coupling.bad_input"

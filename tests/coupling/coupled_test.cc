@@ -4,6 +4,7 @@
 // alone (MPI_COMM_SELF) and compares.
 
 #include <coupling/coupled_scenario.h>
+#include <dem/geogrid.h>
 #include <dem/particle_io.h>
 #include <dem/simulation.h>
 #include <fem/elastic_solid.h>
@@ -305,6 +306,62 @@ TEST(Coupled, SettlesUnderGravityAndCarriesItsWeightToTheBase)
          "load work %.4g J (< 1e-2) -> %s; DEM energy balance %.2e J\n",
          r.settled_dem_kinetic, r.settled_fe_kinetic, r.interface_energy_error, energy, r.load_work_gross,
          verdict(energy < 0.01), r.dem_energy_balance_error);
+}
+
+TEST(Coupled, AGeogridZoneSettlesAndCarriesItsTrueWeightToTheBase)
+{
+  // A 0.1 m x 0.1 m column whose zone holds a BG1 sheet (bonded spheres, mass-scaled x 1e3)
+  // between 1 and 2 lattice layers, in a gap of its junction thickness: the grains above drop
+  // onto the sheet while gravity settles the column (0.3 s, local damping 0.7). The DEM's
+  // weight is the grains' and the sheet's true weight (g / S on the scaled sheet), to
+  // round-off, and the FE base carries it with the FE's. The zone does not come to rest to
+  // issue 7's 1e-6 here (the column without a sheet does: SettlesUnderGravityAndCarriesItsWeightToTheBase): its
+  // kinetic energy stays near 2e-7 J, and the base reaction rings by up to 2e-4 in the last
+  // 50 ms (2.8e-5 at t = 0). 1e-4 catches a sheet weighing S times its weight (0.12), not one
+  // weighing nothing (1.2e-4); the DEM weight's check above does. The exchange stays exact.
+  coupling::CoupledParameters p = column("coupled_test_geogrid_np" + std::to_string(n_ranks()));
+  const dem::GeogridGeometry  bg1 = dem::geogrid_preset("BG1");
+  const double                d = 2. * p.sphere_radius, t = bg1.junction_sphere_diameter();
+  const double                zone_height = 3. * d + t;
+  fem::ElasticSolidParameters &s = p.solid;
+  s.domain.x_range  = {{0., 0.1}};
+  s.domain.y_range  = {{0., 0.1}};
+  s.domain.layers[1].thickness = zone_height;
+  s.domain.dem_zone = fem::Box3{{{0., 0., -0.1 - zone_height}}, {{0.1, 0.1, -0.1}}};
+  s.surface_loads[0].rectangle = {{0., 0.1, 0., 0.1}};
+  s.gravity                    = 9.81;
+  p.settling_time              = 0.3;
+  p.end_time                   = 2e-4; // one step of the load's ramp
+  p.reinforcement              = "geogrid";
+  p.geogrid.preset             = "BG1";
+  p.geogrid_height             = -0.1 - zone_height + d + 0.5 * t;
+  p.geogrid_mass_scaling       = 1e3;
+  p.local_damping              = 0.7; // to rest sooner
+  std::ostringstream            log;
+  const coupling::CoupledResult r = coupling::run_coupled_scenario(p, MPI_COMM_WORLD, "", log);
+
+  // The sheet's true mass from its spheres (density 800 kg/m³), not S times it.
+  const double g = 9.81, area = 0.01;
+  const dem::GeogridSheet sheet = dem::build_geogrid_sheet(bg1, 0.5 * t, 0.1 - 0.5 * t, 0.5 * t, 0.1 - 0.5 * t, 0.);
+  double sheet_mass = 0.;
+  for (const double radius : sheet.radius)
+    sheet_mass += p.geogrid.density * 4. / 3. * M_PI * radius * radius * radius;
+  const double grains     = 75. * p.density * 4. / 3. * M_PI * std::pow(p.sphere_radius, 3) * g;
+  const double fe_weight  = g * area * (2000. * 0.1 + 1900. * 0.2);
+  const double dem_weight = grains + sheet_mass * g;
+  EXPECT_EQ(r.n_spheres, 75u + sheet.n_spheres());
+  EXPECT_NEAR(r.dem_weight, dem_weight, 1e-12 * dem_weight);
+  EXPECT_NEAR(r.fe_weight, fe_weight, 1e-12 * fe_weight);
+  const double weight  = fe_weight + dem_weight;
+  const double settled = std::abs(r.settled_support_reaction_z + r.settled_rigid_wall_force_z - weight) / weight;
+  EXPECT_LT(settled, 1e-4);
+  EXPECT_LT(r.max_force_balance_error, 1e-12);
+  report("coupling.geogrid: %llu spheres (%zu of BG1); DEM weight %.10g N (sheet %.4g N of it); base reaction "
+         "%.10g N vs weight %.10g N after settling: %.2e (< 1e-4) -> %s; grains' and sheet's kinetic energy %.2e J; "
+         "force balance %.1e (< 1e-12)\n",
+         static_cast<unsigned long long>(r.n_spheres), sheet.n_spheres(), r.dem_weight, sheet_mass * g,
+         r.settled_support_reaction_z, weight, settled, verdict(settled < 1e-4), r.settled_dem_kinetic,
+         r.max_force_balance_error);
 }
 
 TEST(Coupled, APackingFromAFileRunsAsTheSamePackingBuiltIn)
