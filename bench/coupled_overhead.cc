@@ -61,17 +61,17 @@ namespace
     return seconds_since(t0);
   }
 
-  // DEM alone against the coupled run's own walls: the FE faces of the zone as deformable
-  // triangles held still (Interface::add_walls on the undeformed mesh), the rigid side walls
-  // of the column's zone, the same lattice and steps. What separates the coupling's cost
-  // from the cost of a triangulated boundary.
-  double dem_alone_fe_walls(const coupling::CoupledParameters &p, const double dt, const std::uint64_t steps)
+  // The coupled run's DEM with its own walls: the FE faces of the zone as deformable triangles
+  // (Interface::add_walls on the undeformed mesh) and the rigid side walls of the column's
+  // zone, set up with the DEM step @p dt; radii scaled by @p radius_scale.
+  std::unique_ptr<dem::Simulation> zone_dem_with_fe_walls(const coupling::CoupledParameters &p, const double dt,
+                                                          const double radius_scale)
   {
     fem::ElasticSolid solid(p.solid, MPI_COMM_SELF);
     solid.setup();
-    coupling::Interface                    interface(solid, p.boundary_id, MPI_COMM_SELF);
-    const std::unique_ptr<dem::Simulation> sim  = coupling::make_zone_dem(p, 1.001);
-    const fem::Box3                       &zone = *p.solid.domain.dem_zone;
+    coupling::Interface              interface(solid, p.boundary_id, MPI_COMM_SELF);
+    std::unique_ptr<dem::Simulation> sim  = coupling::make_zone_dem(p, radius_scale);
+    const fem::Box3                 &zone = *p.solid.domain.dem_zone;
     const std::vector<dem::Wall> box = dem::box_walls({zone.lower[0], zone.lower[1], zone.lower[2]},
                                                       {zone.upper[0], zone.upper[1], zone.upper[2]});
     for (unsigned int k = 0; k < 4; ++k) // -x, +x, -y, +y: the column's zone spans its width
@@ -79,6 +79,15 @@ namespace
     interface.add_walls(sim.get());
     sim->setup();
     sim->set_time_step(dt);
+    return sim;
+  }
+
+  // DEM alone against the coupled run's own walls held still, the lattice 0.1 % larger (all
+  // contacts active), the same steps. What separates the coupling's cost from the cost of a
+  // triangulated boundary.
+  double dem_alone_fe_walls(const coupling::CoupledParameters &p, const double dt, const std::uint64_t steps)
+  {
+    const std::unique_ptr<dem::Simulation> sim = zone_dem_with_fe_walls(p, dt, 1.001);
     const Clock::time_point t0 = Clock::now();
     sim->run_steps(steps);
     return seconds_since(t0);
@@ -112,18 +121,7 @@ namespace
   double dem_alone_driven(const coupling::CoupledParameters &p, const double dt, const unsigned int sub_steps,
                           const double dt_fe, const WallTrajectory &trajectory, double &final_load)
   {
-    fem::ElasticSolid solid(p.solid, MPI_COMM_SELF);
-    solid.setup();
-    coupling::Interface                    interface(solid, p.boundary_id, MPI_COMM_SELF);
-    const std::unique_ptr<dem::Simulation> sim  = coupling::make_zone_dem(p);
-    const fem::Box3                       &zone = *p.solid.domain.dem_zone;
-    const std::vector<dem::Wall> box = dem::box_walls({zone.lower[0], zone.lower[1], zone.lower[2]},
-                                                      {zone.upper[0], zone.upper[1], zone.upper[2]});
-    for (unsigned int k = 0; k < 4; ++k) // -x, +x, -y, +y, as in the coupled column
-      sim->walls().push_back(box[k]);
-    interface.add_walls(sim.get());
-    sim->setup();
-    sim->set_time_step(dt);
+    const std::unique_ptr<dem::Simulation> sim = zone_dem_with_fe_walls(p, dt, 1.);
     const Clock::time_point t0 = Clock::now();
     for (const std::vector<dem::Vec3> &target : trajectory)
     {

@@ -384,9 +384,7 @@ namespace interlock::coupling
       geo.normal_stiffness     = p.geogrid_normal_stiffness;
       geo.tangential_stiffness = p.geogrid_tangential_stiffness;
       geo.friction             = p.geogrid_friction;
-      contacts.n_materials     = 2;
-      contacts.linear_sphere   = {sphere_law, geo, geo, geo};
-      contacts.linear_wall     = {wall_law, wall_law};
+      contacts                 = dem::ContactModel::linear_with_geogrid(sphere_law, geo, wall_law);
       settings.weight_factor   = {1., 1. / p.geogrid_mass_scaling};
     }
     auto sim = std::make_unique<dem::Simulation>(contacts, settings);

@@ -11,6 +11,16 @@ namespace interlock::dem
     return m;
   }
 
+  ContactModel ContactModel::linear_with_geogrid(const LinearSpring &grain, const LinearSpring &geogrid,
+                                                 const LinearSpring &grain_wall)
+  {
+    ContactModel m  = linear(grain, grain_wall);
+    m.n_materials   = 2;
+    m.linear_sphere = {grain, geogrid, geogrid, geogrid};
+    m.linear_wall   = {grain_wall, grain_wall};
+    return m;
+  }
+
   ContactModel ContactModel::hertz_mindlin(const ElasticMaterial &particle, const ElasticMaterial &wall,
                                            const double friction_sphere, const double friction_wall,
                                            const double restitution_sphere, const double restitution_wall)

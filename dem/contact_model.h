@@ -32,6 +32,14 @@ namespace interlock::dem
     /** One sphere material, linear springs (dashpots as set in each LinearSpring's damping). */
     static ContactModel linear(const LinearSpring &sphere_sphere, const LinearSpring &sphere_wall);
 
+    /**
+     * A linear model of one material (the grains, material 0) with a geogrid as material 1:
+     * grain–geogrid and geogrid–geogrid contacts use @p geogrid, geogrid–wall contacts the
+     * grains' wall law.
+     */
+    static ContactModel linear_with_geogrid(const LinearSpring &grain, const LinearSpring &geogrid,
+                                            const LinearSpring &grain_wall);
+
     /** One sphere material, Hertz–Mindlin; wall young = 0 makes walls rigid. */
     static ContactModel hertz_mindlin(const ElasticMaterial &particle, const ElasticMaterial &wall,
                                       double friction_sphere, double friction_wall,

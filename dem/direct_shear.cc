@@ -224,16 +224,13 @@ namespace interlock::dem
         m.elastic      = {m.elastic[0], m.elastic[0]};
         return m;
       }
-      const LinearSpring cap = m.linear_sphere[0], wall = m.linear_wall[0];
+      const LinearSpring cap = m.linear_sphere[0];
       LinearSpring       geo;
       geo.normal_stiffness     = sp.geogrid_normal_stiffness;
       geo.tangential_stiffness = sp.geogrid_tangential_stiffness;
       geo.friction             = sp.geogrid_friction;
       geo.damping              = cap.damping;
-      m.n_materials            = 2;
-      m.linear_sphere          = {cap, geo, geo, geo};
-      m.linear_wall            = {wall, wall};
-      return m;
+      return ContactModel::linear_with_geogrid(cap, geo, m.linear_wall[0]);
     }
 
     /** Grain–grain contacts per grain (pairs of clumps touching, counted once). */

@@ -9,7 +9,6 @@ of the surface under the sleeper and of the DEM zone's roof and floor, and the f
 zone's faces and the FE base, against time. Prints the settlement at each load minimum
 (t = k / f_L): what stays after each cycle.
 """
-import csv
 import os
 import sys
 
@@ -18,12 +17,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-
-def read_monitors(path):
-    with open(path) as f:
-        lines = [line for line in f if not line.startswith("#")]
-    rows = list(csv.DictReader(lines))
-    return {key: [float(r[key]) for r in rows] for key in rows[0]}
+# monitors.csv is the coupled mode's one format: read it as the column's plot does.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "coupled_column"))
+from plot_coupled_column import read_monitors  # noqa: E402
 
 
 def value_at(times, values, t):
