@@ -25,6 +25,7 @@
 #include <Epetra_MultiVector.h>
 #include <Teuchos_ParameterList.hpp>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -300,6 +301,35 @@ namespace interlock::fem
     std::vector<dealii::Tensor<1, dim>> grad(n);
     std::vector<double>                 value(n);
 
+    // With the affine (Q1) mapping, a cell that is a translation of another cell of the same
+    // layer has the same element stiffness, mass and weight. The layered mesh is made of such
+    // cells, so each layer keeps its last computed cell and reuses its matrices while the
+    // next cell's edge vectors match to round-off.
+    using CellEdges = std::array<dealii::Tensor<1, dim>, dealii::GeometryInfo<dim>::vertices_per_cell - 1>;
+    struct ElementMatrices
+    {
+      bool                       valid = false;
+      CellEdges                  edges;
+      dealii::FullMatrix<double> stiffness, mass;
+      dealii::Vector<double>     gravity;
+    };
+    std::vector<ElementMatrices> last_cell(parameters.domain.layers.size());
+    const auto edges_of = [](const auto &cell) {
+      CellEdges e;
+      for (unsigned int v = 1; v < cell->n_vertices(); ++v)
+        e[v - 1] = cell->vertex(v) - cell->vertex(0);
+      return e;
+    };
+    const auto is_translation = [](const ElementMatrices &cached, const CellEdges &e) {
+      if (!cached.valid)
+        return false;
+      const double tolerance = 1e-12 * cached.edges.back().norm(); // the cell diagonal
+      for (unsigned int v = 0; v < e.size(); ++v)
+        if ((e[v] - cached.edges[v]).norm() > tolerance)
+          return false;
+      return true;
+    };
+
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         {
@@ -307,52 +337,68 @@ namespace interlock::fem
           const Material    &mat    = parameters.domain.layers[m].material;
           const double       lambda = lame_lambda[m], mu = lame_mu[m], rho = mat.density;
 
-          cell_stiffness = 0.;
-          cell_mass      = 0.;
-          cell_gravity   = 0.;
-          fe_values.reinit(cell);
-          for (unsigned int q = 0; q < quadrature.size(); ++q)
+          const CellEdges edges = edges_of(cell);
+          ElementMatrices                             &cached = last_cell[m];
+          if (is_translation(cached, edges))
             {
-              const double JxW = fe_values.JxW(q);
-              for (unsigned int i = 0; i < n; ++i)
-                {
-                  grad[i]  = fe_values.shape_grad(i, q);
-                  value[i] = fe_values.shape_value(i, q);
-                }
-              // φ_i = N_i e_a, φ_j = N_j e_b (a, b their components):
-              // a(φ_i, φ_j) = λ ∂_a N_i ∂_b N_j + μ (∂_b N_i ∂_a N_j + δ_ab ∇N_i·∇N_j).
-              for (unsigned int i = 0; i < n; ++i)
-                {
-                  const unsigned int a = component[i];
-                  for (unsigned int j = 0; j <= i; ++j)
-                    {
-                      const unsigned int b = component[j];
-                      double k = lambda * grad[i][a] * grad[j][b] + mu * grad[i][b] * grad[j][a];
-                      if (a == b)
-                        {
-                          k += mu * (grad[i] * grad[j]);
-                          cell_mass(i, j) += rho * value[i] * value[j] * JxW;
-                        }
-                      cell_stiffness(i, j) += k * JxW;
-                    }
-                  if (a == 2)
-                    cell_gravity(i) -= rho * parameters.gravity * value[i] * JxW;
-                }
+              cell_stiffness = cached.stiffness;
+              cell_mass      = cached.mass;
+              cell_gravity   = cached.gravity;
             }
-          for (unsigned int i = 0; i < n; ++i)
-            for (unsigned int j = i + 1; j < n; ++j)
-              {
-                cell_stiffness(i, j) = cell_stiffness(j, i);
-                cell_mass(i, j)      = cell_mass(j, i);
-              }
-          if (parameters.lumped_mass)
-            for (unsigned int i = 0; i < n; ++i)
-              {
-                double row = 0.;
-                for (unsigned int j = 0; j < n; ++j)
-                  row += cell_mass(i, j), cell_mass(i, j) = 0.;
-                cell_mass(i, i) = row;
-              }
+          else
+            {
+              cell_stiffness = 0.;
+              cell_mass      = 0.;
+              cell_gravity   = 0.;
+              fe_values.reinit(cell);
+              for (unsigned int q = 0; q < quadrature.size(); ++q)
+                {
+                  const double JxW = fe_values.JxW(q);
+                  for (unsigned int i = 0; i < n; ++i)
+                    {
+                      grad[i]  = fe_values.shape_grad(i, q);
+                      value[i] = fe_values.shape_value(i, q);
+                    }
+                  // φ_i = N_i e_a, φ_j = N_j e_b (a, b their components):
+                  // a(φ_i, φ_j) = λ ∂_a N_i ∂_b N_j + μ (∂_b N_i ∂_a N_j + δ_ab ∇N_i·∇N_j).
+                  for (unsigned int i = 0; i < n; ++i)
+                    {
+                      const unsigned int a = component[i];
+                      for (unsigned int j = 0; j <= i; ++j)
+                        {
+                          const unsigned int b = component[j];
+                          double k = lambda * grad[i][a] * grad[j][b] + mu * grad[i][b] * grad[j][a];
+                          if (a == b)
+                            {
+                              k += mu * (grad[i] * grad[j]);
+                              cell_mass(i, j) += rho * value[i] * value[j] * JxW;
+                            }
+                          cell_stiffness(i, j) += k * JxW;
+                        }
+                      if (a == 2)
+                        cell_gravity(i) -= rho * parameters.gravity * value[i] * JxW;
+                    }
+                }
+              for (unsigned int i = 0; i < n; ++i)
+                for (unsigned int j = i + 1; j < n; ++j)
+                  {
+                    cell_stiffness(i, j) = cell_stiffness(j, i);
+                    cell_mass(i, j)      = cell_mass(j, i);
+                  }
+              if (parameters.lumped_mass)
+                for (unsigned int i = 0; i < n; ++i)
+                  {
+                    double row = 0.;
+                    for (unsigned int j = 0; j < n; ++j)
+                      row += cell_mass(i, j), cell_mass(i, j) = 0.;
+                    cell_mass(i, i) = row;
+                  }
+              cached.valid     = true;
+              cached.edges     = edges;
+              cached.stiffness = cell_stiffness;
+              cached.mass      = cell_mass;
+              cached.gravity   = cell_gravity;
+            }
 
           if (has_damping)
             {
