@@ -10,6 +10,7 @@
 #include <dem/granular_box.h>
 #include <dem/parameters.h>
 #include <dem/specimen_scenario.h>
+#include <fem/huge_pages.h>
 #include <fem/track_foundation.h>
 
 #include <deal.II/base/mpi.h>
@@ -82,6 +83,7 @@ namespace
 
 int main(int argc, char **argv)
 {
+  interlock::fem::use_huge_pages(argv);
   try
   {
     dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
@@ -94,7 +96,8 @@ int main(int argc, char **argv)
     }
     if (first == "--version")
     {
-      std::cout << "interlock 0.1.0\n" << interlock::coupling::describe_build();
+      std::cout << "interlock 0.1.0\n" << interlock::coupling::describe_build()
+                << "  heap      " << interlock::fem::heap_pages() << '\n';
       return 0;
     }
 

@@ -13,6 +13,7 @@
 // Prints one line per size and a machine-readable RESULT line per size (rank 0).
 
 #include <fem/elastic_solid.h>
+#include <fem/huge_pages.h>
 
 #include <deal.II/base/mpi.h>
 
@@ -154,6 +155,7 @@ namespace
 int
 main(int argc, char **argv)
 {
+  use_huge_pages(argv);
   try
     {
       dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);

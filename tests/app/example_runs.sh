@@ -11,6 +11,14 @@ source "$(cd "$(dirname "$0")" && pwd)/../check_helpers.sh"
 for prm in "$root"/examples/*/*.prm "$root"/bench/*.prm; do
   check "--check $(basename "$prm")" "$exe" --check "$prm"
 done
+# The executable backs its heap with transparent huge pages unless told not to (fem/huge_pages.h).
+if grep -q '\[never\]' /sys/kernel/mm/transparent_hugepage/enabled 2>/dev/null; then
+  check "--version: 4 KiB pages where the kernel has no huge pages" bash -c "'$exe' --version | grep -q 'heap *4 KiB pages'"
+else
+  check "--version: heap on transparent huge pages" bash -c "'$exe' --version | grep -q 'heap *transparent huge pages'"
+fi
+check "--version: INTERLOCK_HUGE_PAGES=0 keeps 4 KiB pages" \
+  bash -c "INTERLOCK_HUGE_PAGES=0 '$exe' --version | grep -q 'heap *4 KiB pages (INTERLOCK_HUGE_PAGES=0)'"
 check "--print-parameters lists Time step" bash -c "'$exe' --print-parameters | grep -q 'set Time step'"
 
 here=$(cd "$(dirname "$0")" && pwd)
