@@ -8,6 +8,7 @@
 #include <fem/elastic_solid.h>
 
 #include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/data_out_base.h>
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/point.h>
 #include <deal.II/base/symmetric_tensor.h>
@@ -200,6 +201,7 @@ namespace interlock::fem
                                        cached_cells;
     mutable std::vector<bool>          cached_owned;
     mutable std::vector<std::pair<double, std::string>> pvd_records;
+    mutable std::vector<dealii::XDMFEntry>               xdmf_entries;
 
     // CG with @p preconditioner; throws naming Solver/Max iterations on failure.
     unsigned int

@@ -29,13 +29,27 @@ namespace interlock::fem
   {
     constexpr unsigned int dim = ElasticSolid::Implementation::dim;
 
+    // The six independent components of a symmetric tensor: xx, yy, zz, yz, xz, xy.
+    std::array<double, 6>
+    voigt(const dealii::SymmetricTensor<2, dim> &s)
+    {
+      return {{s[0][0], s[1][1], s[2][2], s[1][2], s[0][2], s[0][1]}};
+    }
+
+
     // Stress σ (from the strain of the displacement it is given, per layer) and strain ε,
-    // both as full 3 × 3 tensors so that ParaView shows them as tensors.
+    // as full 3 × 3 tensors so that ParaView shows them as tensors, or as scalars.
     class StressStrainPostprocessor : public dealii::DataPostprocessor<dim>
     {
     public:
-      explicit StressStrainPostprocessor(const ElasticSolid::Implementation &solid)
+      /**
+       * @p as_tensors: stress and strain as two 3 × 3 tensors (VTU); otherwise as the twelve
+       * scalars stress_xx, …, strain_xy, because deal.II 9.4's XDMF writer keeps at most
+       * three components of a field.
+       */
+      StressStrainPostprocessor(const ElasticSolid::Implementation &solid, const bool as_tensors)
         : solid(solid)
+        , as_tensors(as_tensors)
       {}
 
       void
@@ -52,18 +66,36 @@ namespace interlock::fem
                 strain[i][j] = 0.5 * (inputs.solution_gradients[q][i][j] +
                                       inputs.solution_gradients[q][j][i]);
             const dealii::SymmetricTensor<2, dim> stress = solid.stress(material, strain);
-            for (unsigned int i = 0; i < dim; ++i)
-              for (unsigned int j = 0; j < dim; ++j)
-                {
-                  computed[q](dim * i + j)             = stress[i][j];
-                  computed[q](dim * dim + dim * i + j) = strain[i][j];
-                }
+            if (as_tensors)
+              for (unsigned int i = 0; i < dim; ++i)
+                for (unsigned int j = 0; j < dim; ++j)
+                  {
+                    computed[q](dim * i + j)             = stress[i][j];
+                    computed[q](dim * dim + dim * i + j) = strain[i][j];
+                  }
+            else
+              {
+                const std::array<double, 6> s = voigt(stress), e = voigt(strain);
+                for (unsigned int k = 0; k < 6; ++k)
+                  {
+                    computed[q](k)     = s[k];
+                    computed[q](6 + k) = e[k];
+                  }
+              }
           }
       }
 
       std::vector<std::string>
       get_names() const override
       {
+        if (!as_tensors)
+          {
+            std::vector<std::string> names;
+            for (const char *field : {"stress_", "strain_"})
+              for (const char *component : {"xx", "yy", "zz", "yz", "xz", "xy"})
+                names.push_back(std::string(field) + component);
+            return names;
+          }
         std::vector<std::string> names(dim * dim, "stress");
         names.insert(names.end(), dim * dim, "strain");
         return names;
@@ -72,6 +104,9 @@ namespace interlock::fem
       std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>
       get_data_component_interpretation() const override
       {
+        if (!as_tensors)
+          return std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
+            12, dealii::DataComponentInterpretation::component_is_scalar);
         return std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
           2 * dim * dim, dealii::DataComponentInterpretation::component_is_part_of_tensor);
       }
@@ -84,13 +119,9 @@ namespace interlock::fem
 
     private:
       const ElasticSolid::Implementation &solid;
+      const bool                          as_tensors;
     };
 
-    std::array<double, 6>
-    voigt(const dealii::SymmetricTensor<2, dim> &s)
-    {
-      return {{s[0][0], s[1][1], s[2][2], s[1][2], s[0][2], s[0][1]}};
-    }
   } // namespace
 
 
@@ -385,21 +416,6 @@ namespace interlock::fem
     Vector ghosted_total(locally_owned_dofs, locally_relevant_dofs, mpi_communicator);
     ghosted_total = total;
 
-    dealii::DataOut<dim> data_out;
-    data_out.attach_dof_handler(dof_handler);
-    const std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>
-      vector_field(dim, dealii::DataComponentInterpretation::component_is_part_of_vector);
-    data_out.add_data_vector(ghosted_displacement,
-                             std::vector<std::string>(dim, "displacement"),
-                             dealii::DataOut<dim>::type_dof_data,
-                             vector_field);
-    data_out.add_data_vector(ghosted_velocity,
-                             std::vector<std::string>(dim, "velocity"),
-                             dealii::DataOut<dim>::type_dof_data,
-                             vector_field);
-    const StressStrainPostprocessor stress_strain(*this);
-    data_out.add_data_vector(ghosted_total, stress_strain);
-
     dealii::Vector<float> material(triangulation.n_active_cells());
     dealii::Vector<float> rank(triangulation.n_active_cells());
     for (const auto &cell : triangulation.active_cell_iterators())
@@ -408,10 +424,29 @@ namespace interlock::fem
           material(cell->active_cell_index()) = cell->material_id();
           rank(cell->active_cell_index())     = triangulation.locally_owned_subdomain();
         }
-    data_out.add_data_vector(material, "material_id");
-    data_out.add_data_vector(rank, "mpi_rank");
 
-    data_out.build_patches(mapping, parameters.degree);
+    // The fields of one snapshot; stress and strain as tensors or as scalars.
+    const StressStrainPostprocessor stress_tensors(*this, true), stress_scalars(*this, false);
+    const auto fill = [&](dealii::DataOut<dim> &data_out, const StressStrainPostprocessor &stress_strain) {
+      data_out.attach_dof_handler(dof_handler);
+      const std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>
+        vector_field(dim, dealii::DataComponentInterpretation::component_is_part_of_vector);
+      data_out.add_data_vector(ghosted_displacement,
+                               std::vector<std::string>(dim, "displacement"),
+                               dealii::DataOut<dim>::type_dof_data,
+                               vector_field);
+      data_out.add_data_vector(ghosted_velocity,
+                               std::vector<std::string>(dim, "velocity"),
+                               dealii::DataOut<dim>::type_dof_data,
+                               vector_field);
+      data_out.add_data_vector(ghosted_total, stress_strain);
+      data_out.add_data_vector(material, "material_id");
+      data_out.add_data_vector(rank, "mpi_rank");
+      data_out.build_patches(mapping, parameters.degree);
+    };
+
+    dealii::DataOut<dim> data_out;
+    fill(data_out, stress_tensors);
     const std::string pvtu =
       data_out.write_vtu_with_pvtu_record(directory, "solution", index, mpi_communicator, 4, 0);
 
@@ -421,6 +456,23 @@ namespace interlock::fem
         std::ofstream pvd(directory + "solution.pvd");
         AssertThrow(pvd, dealii::ExcMessage("Cannot write " + directory + "solution.pvd."));
         dealii::DataOutBase::write_pvd_record(pvd, pvd_records);
+      }
+
+    if (parameters.write_xdmf)
+      {
+        // One HDF5 file per snapshot, written by all ranks together, and the XDMF index of
+        // all snapshots so far, rewritten each time like the pvd. Vertices are kept per cell
+        // (not merged), so cell fields (material, rank) and the cell-wise stress stay exact,
+        // as in the VTU.
+        dealii::DataOut<dim> xdmf_out;
+        fill(xdmf_out, stress_scalars);
+        dealii::DataOutBase::DataOutFilter filter(
+          dealii::DataOutBase::DataOutFilterFlags(/*filter_duplicate_vertices=*/false, /*xdmf_hdf5_output=*/true));
+        xdmf_out.write_filtered_data(filter);
+        const std::string h5 = "solution_" + dealii::Utilities::int_to_string(index, 4) + ".h5";
+        xdmf_out.write_hdf5_parallel(filter, directory + h5, mpi_communicator);
+        xdmf_entries.push_back(xdmf_out.create_xdmf_entry(filter, h5, current_time, mpi_communicator));
+        xdmf_out.write_xdmf_file(xdmf_entries, directory + "solution.xdmf", mpi_communicator);
       }
   }
 

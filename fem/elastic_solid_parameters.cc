@@ -426,6 +426,16 @@ namespace interlock::fem
       prm.declare_entry("Verbose", "false", Patterns::Bool(), "Solver and setup reports.");
     }
     prm.leave_subsection();
+    prm.enter_subsection("Output");
+    {
+      prm.declare_entry("XDMF",
+                        "false",
+                        Patterns::Bool(),
+                        "Besides solution.pvd and its pvtu/vtu files, write each snapshot as one "
+                        "HDF5 file for all ranks (solution_NNNN.h5) and the time series "
+                        "solution.xdmf (ParaView: open it with the XDMF reader; also VisIt).");
+    }
+    prm.leave_subsection();
   }
 
 
@@ -543,6 +553,10 @@ namespace interlock::fem
     amg_smoother_sweeps       = prm.get_integer("AMG smoother sweeps");
     amg_rotational_modes      = prm.get_bool("AMG rotational modes");
     verbose               = prm.get_bool("Verbose");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Output");
+    write_xdmf = prm.get_bool("XDMF");
     prm.leave_subsection();
 
     check();

@@ -254,6 +254,11 @@ namespace interlock::fem
     bool amg_rotational_modes = true;
     /** Rank 0 prints setup and solver reports through a ConditionalOStream. */
     bool verbose = false;
+    /**
+     * write_output() also writes each snapshot as HDF5 (solution_NNNN.h5, one file for all
+     * ranks) with an XDMF time series (solution.xdmf) beside the pvtu/pvd.
+     */
+    bool write_xdmf = false;
 
     /**
      * Prefix of the entry names in messages ("Track foundation/"); parse() sets it to the

@@ -34,6 +34,36 @@ files = glob.glob('$out/*.vtu') + glob.glob('$out/*.pvtu') + glob.glob('$out/*.p
 names = {a.get('Name') for a in ET.parse('$out/solution_0000.pvtu').iter() if a.get('Name')}
 need = {'displacement', 'velocity', 'stress', 'strain', 'material_id', 'mpi_rank'}
 sys.exit(0 if need <= names and len(glob.glob('$out/*.vtu')) == 6 else 1)"
+# XDMF + HDF5 (Output/XDMF = true): one .h5 per snapshot for both ranks, and a temporal
+# collection in solution.xdmf; the last snapshot's displacement and total σ_zz at the sleeper
+# centre (0, 0, 0) are the monitors' last row (HDF5 stores the fields in single precision).
+for f in solution.xdmf solution_0000.h5 solution_0001.h5 solution_0002.h5; do
+  check "wrote $f" test -s "$out/$f"
+done
+check "solution.xdmf: three snapshots at t = 0, 0.05, 0.1 s, each naming its .h5 and the fields" /usr/bin/python3 -c "
+import sys, xml.etree.ElementTree as ET
+grids = [g for g in ET.parse('$out/solution.xdmf').iter('Grid') if g.get('GridType') == 'Uniform']
+times = [float(g.find('Time').get('Value')) for g in grids]
+names = [{a.get('Name') for a in g.iter('Attribute')} for g in grids]
+files = [{d.text.strip().split(':')[0] for d in g.iter('DataItem')} for g in grids]
+need = {'displacement', 'velocity', 'stress_zz', 'strain_xy', 'material_id', 'mpi_rank'}
+ok = times == [0.0, 0.05, 0.1] and all(need <= n for n in names)
+ok = ok and files == [{'solution_000%d.h5' % k} for k in range(3)]
+sys.exit(0 if ok else 1)"
+check "HDF5 snapshot: both ranks' cells, and u_z, sigma_zz at the sleeper centre match monitors.csv" /usr/bin/python3 -c "
+import csv, sys, h5py, numpy as np
+f = h5py.File('$out/solution_0002.h5', 'r')
+x, u, szz = f['nodes'][:], f['displacement'][:], f['stress_zz'][:, 0]
+at = np.all(np.abs(x) < 1e-9, axis=1)
+last = list(csv.DictReader(open('$out/monitors.csv')))[-1]
+u_mm = -1e3 * u[at, 2]
+s_kpa = 1e-3 * szz[at]
+ok = at.sum() == 1 and set(np.unique(f['mpi_rank'][:, 0])) == {0.0, 1.0}
+ok = ok and abs(u_mm[0] - float(last['sleeper_centre_settlement_mm'])) < 1e-6 * abs(u_mm[0])
+ok = ok and abs(s_kpa[0] - float(last['sleeper_centre_sigma_zz_total_kPa'])) < 1e-6 * abs(s_kpa[0])
+print('  u_z', u_mm, 'mm, sigma_zz', s_kpa, 'kPa; monitors', last['sleeper_centre_settlement_mm'], last['sleeper_centre_sigma_zz_total_kPa'])
+sys.exit(0 if ok else 1)"
+
 # Physics sanity: under the sleeper the load settles the surface, more than the capping top
 # below it; the haversine starts at 0, so the first row is at rest.
 check "settlement under the sleeper positive and larger than at the capping top" python3 -c "
