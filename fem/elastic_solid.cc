@@ -338,7 +338,7 @@ namespace interlock::fem
           const double       lambda = lame_lambda[m], mu = lame_mu[m], rho = mat.density;
 
           const CellEdges edges = edges_of(cell);
-          ElementMatrices           ElementMatrices                             &cached = last_cell[m];cached = last_cell[m];
+          ElementMatrices &cached = last_cell[m];
           if (is_translation(cached, edges))
             {
               cell_stiffness = cached.stiffness;

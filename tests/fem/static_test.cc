@@ -1,15 +1,17 @@
 // Static verification of ElasticSolid against closed forms that lie in the FE space, so that
 // the FE solution must reproduce them to solver tolerance and round-off on any mesh:
 // the laterally confined layered column (verification.md), the geostatic state of a layered
-// column (σ_zz = −Σ ρ g h, σ_xx = ν/(1−ν) σ_zz) and the patch test on a distorted mesh with
-// hanging nodes. Registered on 1 and 2 MPI ranks.
+// column (σ_zz = −Σ ρ g h, σ_xx = ν/(1−ν) σ_zz) and the patch tests (triaxial, and simple shear
+// with its rotation) on a distorted mesh with hanging nodes. Registered on 1 and 2 MPI ranks.
 
 #include "fem_test_helpers.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <utility>
 
 using namespace interlock::fem;
 using namespace interlock::fem::test;
@@ -218,11 +220,100 @@ namespace
            worst_sigma,
            verdict(worst_u < 1e-9 && worst_sigma < 1e-9));
   }
+
+  void
+  check_shear_patch_test(const unsigned int degree, const char *label)
+  {
+    // The same distorted, locally refined cube in simple shear: base fixed, traction (τ, 0, 0)
+    // on the top, (0, 0, ∓τ) on x = 0 and x = 1 (σ n with σ_xz = τ), the y faces free. The
+    // exact solution u = (τ/μ (z − z0), 0, 0) has a rotation besides its strain; σ_xz = τ is the
+    // only stress.
+    ElasticSolidParameters p;
+    p.degree                     = degree;
+    p.domain.x_range             = {{0., 1.}};
+    p.domain.y_range             = {{0., 1.}};
+    p.domain.cell_size           = 1. / 3.;
+    p.domain.layers              = {layer("block", 1., material(50.e6, 0.3, 2000.))};
+    p.domain.refinement_region   = Box3{{{0.6, 0., -1.}}, {{1., 0.4, -0.6}}};
+    p.domain.refinement_levels   = 1;
+    p.domain.vertex_perturbation = 0.15;
+    p.gravity                    = 0.;
+    p.face_conditions            = {{FaceCondition::free,
+                          FaceCondition::free,
+                          FaceCondition::free,
+                          FaceCondition::free,
+                          FaceCondition::fixed,
+                          FaceCondition::free}};
+    const double tau = 30.e3;
+    const std::pair<unsigned int, std::array<double, 3>> tractions[] = {
+      {boundary_id::top, {{tau, 0., 0.}}},
+      {boundary_id::x_min, {{0., 0., -tau}}},
+      {boundary_id::x_max, {{0., 0., tau}}}};
+    for (const auto &[id, traction] : tractions)
+      {
+        BoundaryTraction t;
+        t.boundary_id = id;
+        for (unsigned int d = 0; d < 3; ++d)
+          t.traction[d] = traction[d];
+        p.boundary_tractions.push_back(t);
+      }
+    p.solver_tolerance = 1e-13;
+
+    ElasticSolid solid(p, MPI_COMM_WORLD);
+    solid.setup();
+    solid.solve_static(0.);
+
+    const double mu = 50.e6 / (2. * (1. + 0.3)), z0 = -1.;
+    std::vector<Point3> points;
+    for (const double x : {0.03, 0.29, 0.5, 0.71, 0.97})
+      for (const double y : {0.11, 0.47, 0.89})
+        for (const double z : {-0.98, -0.66, -0.41, -0.17, -0.01})
+          points.push_back({{x, y, z}});
+    const std::vector<PointValues> values = solid.point_values(points);
+    const double                   u_scale = tau / mu; // u_x at the top
+    double                         worst_u = 0., worst_sigma = 0.;
+    for (std::size_t k = 0; k < points.size(); ++k)
+      {
+        const double exact[3] = {tau / mu * (points[k][2] - z0), 0., 0.};
+        for (unsigned int d = 0; d < 3; ++d)
+          worst_u = std::max(worst_u, std::abs(values[k].displacement[d] - exact[d]));
+        // Voigt order xx, yy, zz, yz, xz, xy.
+        for (unsigned int c = 0; c < 6; ++c)
+          worst_sigma = std::max(worst_sigma, std::abs(values[k].stress[c] - (c == 4 ? tau : 0.)));
+      }
+    for (const InterfaceVertex &v : solid.boundary_vertices(boundary_id::top))
+      {
+        worst_u = std::max(worst_u, std::abs(v.displacement[0] - tau / mu * (v.position[2] - z0)));
+        worst_u = std::max(worst_u, std::max(std::abs(v.displacement[1]), std::abs(v.displacement[2])));
+      }
+    worst_u /= u_scale;
+    worst_sigma /= tau;
+    EXPECT_LT(worst_u, 1e-9);
+    EXPECT_LT(worst_sigma, 1e-9);
+    report("fem.static: shear patch test %s (u = tau/mu (z - z0) e_x: strain and rotation) on a distorted "
+           "mesh with hanging nodes, %llu dofs: worst displacement error %.1e, worst stress error %.1e "
+           "(relative, tolerance 1e-9) -> %s\n",
+           label,
+           static_cast<unsigned long long>(solid.n_dofs()),
+           worst_u,
+           worst_sigma,
+           verdict(worst_u < 1e-9 && worst_sigma < 1e-9));
+  }
 } // namespace
 
 TEST(StaticVerification, PatchTestQ1)
 {
   check_patch_test(1, "Q1");
+}
+
+TEST(StaticVerification, ShearPatchTestQ1)
+{
+  check_shear_patch_test(1, "Q1");
+}
+
+TEST(StaticVerification, ShearPatchTestQ2)
+{
+  check_shear_patch_test(2, "Q2");
 }
 
 TEST(StaticVerification, PatchTestQ2)
