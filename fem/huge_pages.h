@@ -16,7 +16,8 @@ namespace interlock::fem
    * (/proc/self/exe, same arguments and environment) with the tunable appended. It returns
    * without doing so when INTERLOCK_HUGE_PAGES=0, when GLIBC_TUNABLES already names the
    * tunable, when the kernel's transparent huge pages are off ("[never]"), or when the
-   * re-execution fails (the run then goes on with 4 KiB pages).
+   * re-execution fails (the run then goes on with 4 KiB pages). Under valgrind (which does
+   * not follow an exec unless --trace-children=yes) set INTERLOCK_HUGE_PAGES=0.
    */
   void
   use_huge_pages(char **argv);
