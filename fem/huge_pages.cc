@@ -8,11 +8,20 @@
 
 namespace interlock::fem
 {
+  namespace
+  {
+    bool
+    opted_out()
+    {
+      const char *wanted = std::getenv("INTERLOCK_HUGE_PAGES");
+      return wanted != nullptr && std::string(wanted) == "0";
+    }
+  } // namespace
+
   void
   use_huge_pages(char **argv)
   {
-    const char *wanted = std::getenv("INTERLOCK_HUGE_PAGES");
-    if (wanted != nullptr && std::string(wanted) == "0")
+    if (opted_out())
       return;
 
     const char       *set      = std::getenv("GLIBC_TUNABLES");
@@ -44,8 +53,7 @@ namespace interlock::fem
     const char *set = std::getenv("GLIBC_TUNABLES");
     if (set != nullptr && std::string(set).find("glibc.malloc.hugetlb=1") != std::string::npos)
       return "transparent huge pages (glibc.malloc.hugetlb=1; INTERLOCK_HUGE_PAGES=0 for 4 KiB pages)";
-    const char *wanted = std::getenv("INTERLOCK_HUGE_PAGES");
-    if (wanted != nullptr && std::string(wanted) == "0")
+    if (opted_out())
       return "4 KiB pages (INTERLOCK_HUGE_PAGES=0)";
     return "4 KiB pages (transparent huge pages are off in the kernel, or GLIBC_TUNABLES sets glibc.malloc.hugetlb otherwise)";
   }

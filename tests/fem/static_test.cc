@@ -140,26 +140,36 @@ TEST(StaticVerification, GeostaticStressQ2)
 
 namespace
 {
+  // The patch tests' mesh: a unit cube [0,1]² × [−1,0] of one material (E = 50 MPa, ν = 0.3),
+  // cells of 1/3, one level of local refinement in @p refined (hanging nodes), interior
+  // vertices moved at random by up to 15 % of their shortest edge; no gravity.
+  ElasticSolidParameters
+  distorted_cube(const unsigned int degree, const Box3 &refined)
+  {
+    ElasticSolidParameters p;
+    p.degree                     = degree;
+    p.domain.x_range             = {{0., 1.}};
+    p.domain.y_range             = {{0., 1.}};
+    p.domain.cell_size           = 1. / 3.;
+    p.domain.layers              = {layer("block", 1., material(50.e6, 0.3, 2000.))};
+    p.domain.refinement_region   = refined;
+    p.domain.refinement_levels   = 1;
+    p.domain.vertex_perturbation = 0.15;
+    p.gravity                    = 0.;
+    p.solver_tolerance           = 1e-13;
+    return p;
+  }
+
   void
   check_patch_test(const unsigned int degree, const char *label)
   {
-    // A unit cube [0,1]² × [−1,0] of one material, rollers on x = 0, y = 0, z = −1 and
-    // tractions (σ_xx, 0, 0), (0, σ_yy, 0), (0, 0, σ_zz) on the opposite faces: the exact
-    // solution is the uniform stress σ = diag(σ_xx, σ_yy, σ_zz) with the linear displacement
-    // u = ε (x − x0), ε = C⁻¹ σ. Interior vertices moved at random (up to 15 % of their
-    // shortest edge) and one level of local refinement (hanging nodes): a linear field is in
-    // the isoparametric space of any such mesh, so FE must reproduce it to round-off.
-    ElasticSolidParameters p;
-    p.degree                   = degree;
-    p.domain.x_range           = {{0., 1.}};
-    p.domain.y_range           = {{0., 1.}};
-    p.domain.cell_size         = 1. / 3.;
-    p.domain.layers            = {layer("block", 1., material(50.e6, 0.3, 2000.))};
-    p.domain.refinement_region = Box3{{{0., 0., -0.4}}, {{0.4, 0.4, 0.}}};
-    p.domain.refinement_levels = 1;
-    p.domain.vertex_perturbation = 0.15;
-    p.gravity                  = 0.;
-    p.face_conditions          = {{FaceCondition::roller,
+    // The distorted cube, rollers on x = 0, y = 0, z = −1 and tractions (σ_xx, 0, 0),
+    // (0, σ_yy, 0), (0, 0, σ_zz) on the opposite faces: the exact solution is the uniform
+    // stress σ = diag(σ_xx, σ_yy, σ_zz) with the linear displacement u = ε (x − x0),
+    // ε = C⁻¹ σ. A linear field is in the isoparametric space of any such mesh (distorted,
+    // with hanging nodes), so FE must reproduce it to round-off.
+    ElasticSolidParameters p = distorted_cube(degree, Box3{{{0., 0., -0.4}}, {{0.4, 0.4, 0.}}});
+    p.face_conditions = {{FaceCondition::roller,
                           FaceCondition::free,
                           FaceCondition::roller,
                           FaceCondition::free,
@@ -173,7 +183,6 @@ namespace
         t.traction[d]          = sigma[d];
         p.boundary_tractions.push_back(t);
       }
-    p.solver_tolerance = 1e-13;
 
     ElasticSolid solid(p, MPI_COMM_WORLD);
     solid.setup();
@@ -228,16 +237,7 @@ namespace
     // on the top, (0, 0, ∓τ) on x = 0 and x = 1 (σ n with σ_xz = τ), the y faces free. The
     // exact solution u = (τ/μ (z − z0), 0, 0) has a rotation besides its strain; σ_xz = τ is the
     // only stress.
-    ElasticSolidParameters p;
-    p.degree                     = degree;
-    p.domain.x_range             = {{0., 1.}};
-    p.domain.y_range             = {{0., 1.}};
-    p.domain.cell_size           = 1. / 3.;
-    p.domain.layers              = {layer("block", 1., material(50.e6, 0.3, 2000.))};
-    p.domain.refinement_region   = Box3{{{0.6, 0., -1.}}, {{1., 0.4, -0.6}}};
-    p.domain.refinement_levels   = 1;
-    p.domain.vertex_perturbation = 0.15;
-    p.gravity                    = 0.;
+    ElasticSolidParameters p = distorted_cube(degree, Box3{{{0.6, 0., -1.}}, {{1., 0.4, -0.6}}});
     p.face_conditions            = {{FaceCondition::free,
                           FaceCondition::free,
                           FaceCondition::free,
@@ -257,7 +257,6 @@ namespace
           t.traction[d] = traction[d];
         p.boundary_tractions.push_back(t);
       }
-    p.solver_tolerance = 1e-13;
 
     ElasticSolid solid(p, MPI_COMM_WORLD);
     solid.setup();
