@@ -12,6 +12,7 @@ add_library(interlock_dem STATIC
   progress.cc
   run_directory.cc
   simulation.cc
+  bond_pass.cc
   sphere_set.cc
   checkpoint.cc
   bond_statistics.cc
@@ -31,3 +32,5 @@ target_include_directories(interlock_dem PUBLIC ${PROJECT_SOURCE_DIR})
 include(shape/sources.cmake)
 target_link_libraries(interlock_dem OpenMP::OpenMP_CXX Eigen3::Eigen)
 interlock_setup_target(interlock_dem)
+# The bond pass vectorises only without the errno branch of std::sqrt (see bond_pass.cc).
+set_source_files_properties(bond_pass.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)

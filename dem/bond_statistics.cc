@@ -14,7 +14,7 @@ namespace interlock::dem
     for (std::size_t k = 0; k < bonds.size(); ++k)
     {
       const ParallelBond &law = simulation.bond_laws()[bonds.law[k]];
-      const BondState    &st  = bonds.state[k];
+      const BondState     st  = bonds.state[k];
       const double        d   = norm(x[bonds.b[k]] - x[bonds.a[k]]);
       const double        stretch = d - bonds.rest_length[k];
       BondReport          r{};

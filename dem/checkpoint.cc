@@ -333,9 +333,9 @@ namespace interlock::dem
     f.write("bonds/rib", bonds_.rib);
     f.write("bonds/section", bonds_.section);
     f.write("bonds/rest_length", bonds_.rest_length);
-    f.write("bonds/state", bonds_.state);
+    f.write("bonds/state", bonds_.state.to_vector());
     f.write("bonds/intact", bonds_.intact);
-    f.write("bonds/load", bonds_.load);
+    f.write("bonds/load", bonds_.load.to_vector());
     std::vector<std::uint32_t> attached_sphere, attached_wall;
     for (const auto &[i, w] : attached_)
     {
@@ -509,9 +509,13 @@ namespace interlock::dem
     f.read("bonds/rib", bonds_.rib);
     f.read("bonds/section", bonds_.section);
     f.read("bonds/rest_length", bonds_.rest_length);
-    f.read("bonds/state", bonds_.state);
+    std::vector<BondState> bond_state;
+    std::vector<BondLoad>  bond_load;
+    f.read("bonds/state", bond_state);
     f.read("bonds/intact", bonds_.intact);
-    f.read("bonds/load", bonds_.load);
+    f.read("bonds/load", bond_load);
+    bonds_.state.assign(bond_state);
+    bonds_.load.assign(bond_load);
     const std::size_t n_bonds = bonds_.a.size();
     bool bonds_ok = bonds_.b.size() == n_bonds && bonds_.law.size() == n_bonds && bonds_.group.size() == n_bonds &&
                     bonds_.rib.size() == n_bonds && bonds_.section.size() == n_bonds &&
@@ -520,11 +524,12 @@ namespace interlock::dem
     for (std::size_t k = 0; bonds_ok && k < n_bonds; ++k)
       bonds_ok = bonds_.a[k] < n && bonds_.b[k] < n && bonds_.law[k] < bond_laws_.size();
     AssertThrow(bonds_ok, ExcMessage("The bond arrays in '" + path + "' are inconsistent: the file is damaged."));
+    bonds_.coefficients.assign({});
     bonds_.coefficients.resize(n_bonds);
     for (std::size_t k = 0; k < n_bonds; ++k)
-      bonds_.coefficients[k] = intact_coefficients(
-        BondCoefficients::of(bond_laws_[bonds_.law[k]], bonds_.section[k], s.radius[bonds_.a[k]], s.radius[bonds_.b[k]]),
-        bonds_.intact[k]);
+      bonds_.coefficients.set(k, intact_coefficients(BondCoefficients::of(bond_laws_[bonds_.law[k]], bonds_.section[k],
+                                                                          s.radius[bonds_.a[k]], s.radius[bonds_.b[k]]),
+                                                     bonds_.intact[k]));
     std::vector<std::uint32_t> attached_sphere, attached_wall;
     f.read("attached/sphere", attached_sphere);
     f.read("attached/wall", attached_wall);

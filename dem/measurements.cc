@@ -39,7 +39,7 @@ namespace interlock::dem
         continue;
       const std::uint32_t i = bonds.a[k], j = bonds.b[k];
       const Vec3          point = s.position[i] + bonds.coefficients[k].arm_a * (s.position[j] - s.position[i]);
-      const Vec3         &f     = bonds.load[k].force_on_a;
+      const Vec3          f     = bonds.load[k].force_on_a;
       if (region.contains(s.position[i]))
         add(f, point - s.position[i]);
       if (region.contains(s.position[j]))

@@ -4,6 +4,7 @@
 #include <dem/vec3.h>
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -61,8 +62,9 @@ namespace interlock::dem
 
   /**
    * What the time loop needs of a bond, computed once from its law and section (the loop then
-   * reads one record per bond): stiffnesses, the split of the centre distance, and the stress
-   * factors of the strength checks (0 where a strength is infinite: no check).
+   * reads one record per bond, stored in columns: Columns<BondCoefficients>): stiffnesses, the
+   * split of the centre distance, and the stress factors of the strength checks (0 where a
+   * strength is infinite: no check).
    */
   struct BondCoefficients
   {
@@ -123,6 +125,123 @@ namespace interlock::dem
     Vec3 force_on_a;  ///< N; B receives −force_on_a
     Vec3 torque_on_a; ///< N m, about A's centre
     Vec3 torque_on_b; ///< N m, about B's centre
+  };
+
+  /**
+   * How the bond records lie in a ColumnStore (bond_set.h): field f of record k at
+   * p[f s + k], s the store's stride. Written out field by field, so that the bond pass loads
+   * and stores each field with unit stride and vectorises; a copy through a buffer of doubles
+   * (memcpy) would not.
+   */
+  template <typename T>
+  struct Columns;
+
+  template <>
+  struct Columns<BondCoefficients>
+  {
+    static constexpr std::size_t width = 14;
+
+    [[gnu::always_inline]] static BondCoefficients load(const double *p, const std::ptrdiff_t s, const std::ptrdiff_t k)
+    {
+      const double    *q = p + k;
+      BondCoefficients c;
+      c.kn_area                 = q[0];
+      c.ks_area                 = q[s];
+      c.ks_polar                = q[2 * s];
+      c.kn_inertia              = q[3 * s];
+      c.contact_kn              = q[4 * s];
+      c.contact_ks              = q[5 * s];
+      c.arm_a                   = q[6 * s];
+      c.inv_area                = q[7 * s];
+      c.bend_factor             = q[8 * s];
+      c.twist_factor            = q[9 * s];
+      c.tensile_strength        = q[10 * s];
+      c.shear_strength          = q[11 * s];
+      c.contact_normal_strength = q[12 * s];
+      c.contact_shear_strength  = q[13 * s];
+      return c;
+    }
+
+    [[gnu::always_inline]] static void store(double *p, const std::ptrdiff_t s, const std::ptrdiff_t k,
+                                             const BondCoefficients &c)
+    {
+      double *q   = p + k;
+      q[0]        = c.kn_area;
+      q[s]        = c.ks_area;
+      q[2 * s]    = c.ks_polar;
+      q[3 * s]    = c.kn_inertia;
+      q[4 * s]    = c.contact_kn;
+      q[5 * s]    = c.contact_ks;
+      q[6 * s]    = c.arm_a;
+      q[7 * s]    = c.inv_area;
+      q[8 * s]    = c.bend_factor;
+      q[9 * s]    = c.twist_factor;
+      q[10 * s]   = c.tensile_strength;
+      q[11 * s]   = c.shear_strength;
+      q[12 * s]   = c.contact_normal_strength;
+      q[13 * s]   = c.contact_shear_strength;
+    }
+  };
+
+  /** Vec3 fields of the column layouts: three consecutive columns from @p q (stride @p s). */
+  [[gnu::always_inline]] inline Vec3 load_column_vector(const double *q, const std::ptrdiff_t s)
+  {
+    return {q[0], q[s], q[2 * s]};
+  }
+
+  [[gnu::always_inline]] inline void store_column_vector(double *q, const std::ptrdiff_t s, const Vec3 &v)
+  {
+    q[0]     = v.x;
+    q[s]     = v.y;
+    q[2 * s] = v.z;
+  }
+
+  template <>
+  struct Columns<BondState>
+  {
+    static constexpr std::size_t width = 13;
+
+    [[gnu::always_inline]] static BondState load(const double *p, const std::ptrdiff_t s, const std::ptrdiff_t k)
+    {
+      const double *q = p + k;
+      BondState     b;
+      b.normal              = load_column_vector(q, s);
+      b.shear_force         = load_column_vector(q + 3 * s, s);
+      b.bending_moment      = load_column_vector(q + 6 * s, s);
+      b.twisting_moment     = q[9 * s];
+      b.contact_shear_force = load_column_vector(q + 10 * s, s);
+      return b;
+    }
+
+    [[gnu::always_inline]] static void store(double *p, const std::ptrdiff_t s, const std::ptrdiff_t k, const BondState &b)
+    {
+      double *q = p + k;
+      store_column_vector(q, s, b.normal);
+      store_column_vector(q + 3 * s, s, b.shear_force);
+      store_column_vector(q + 6 * s, s, b.bending_moment);
+      q[9 * s] = b.twisting_moment;
+      store_column_vector(q + 10 * s, s, b.contact_shear_force);
+    }
+  };
+
+  template <>
+  struct Columns<BondLoad>
+  {
+    static constexpr std::size_t width = 9;
+
+    [[gnu::always_inline]] static BondLoad load(const double *p, const std::ptrdiff_t s, const std::ptrdiff_t k)
+    {
+      const double *q = p + k;
+      return {load_column_vector(q, s), load_column_vector(q + 3 * s, s), load_column_vector(q + 6 * s, s)};
+    }
+
+    [[gnu::always_inline]] static void store(double *p, const std::ptrdiff_t s, const std::ptrdiff_t k, const BondLoad &b)
+    {
+      double *q = p + k;
+      store_column_vector(q, s, b.force_on_a);
+      store_column_vector(q + 3 * s, s, b.torque_on_a);
+      store_column_vector(q + 6 * s, s, b.torque_on_b);
+    }
   };
 
   /**
@@ -201,7 +320,7 @@ namespace interlock::dem
    * @param rest_length  d₀, the centre distance at bonding (m)
    */
   template <bool Increment>
-  inline int bond_step(const BondCoefficients &c, const Vec3 &dx, const Vec3 &v_rel, const Vec3 &omega_a,
+  [[gnu::always_inline]] inline int bond_step(const BondCoefficients &c, const Vec3 &dx, const Vec3 &v_rel, const Vec3 &omega_a,
                        const Vec3 &omega_b, const double rest_length, const double dt, BondState &state,
                        BondLoad &load)
   {

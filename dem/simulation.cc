@@ -289,9 +289,10 @@ namespace interlock::dem
       if (bonds_.law[k] == index)
       {
         bonds_.section[k] = BondSection::of(law.radius_multiplier, spheres_.radius[bonds_.a[k]], spheres_.radius[bonds_.b[k]]);
-        bonds_.coefficients[k] = intact_coefficients(
-          BondCoefficients::of(law, bonds_.section[k], spheres_.radius[bonds_.a[k]], spheres_.radius[bonds_.b[k]]),
-          bonds_.intact[k]);
+        bonds_.coefficients.set(k, intact_coefficients(BondCoefficients::of(law, bonds_.section[k],
+                                                                             spheres_.radius[bonds_.a[k]],
+                                                                             spheres_.radius[bonds_.b[k]]),
+                                                        bonds_.intact[k]));
       }
     if (is_set_up_)
       check_time_step();
@@ -491,58 +492,6 @@ namespace interlock::dem
       offset[i + 1] = static_cast<std::uint32_t>(kept);
     }
     partner.resize(kept);
-  }
-
-  void Simulation::compute_bond_loads(const bool increment)
-  {
-    if (increment)
-      bond_pass<true>();
-    else
-      bond_pass<false>();
-  }
-
-  template <bool Increment>
-  void Simulation::bond_pass()
-  {
-    const double dt      = settings_.time_step;
-    const long   n_bonds = static_cast<long>(bonds_.size());
-    const Vec3  *x       = spheres_.position.data();
-    const Vec3  *v       = spheres_.velocity.data();
-    const Vec3  *omega   = spheres_.angular_velocity.data();
-    const std::uint32_t *__restrict a    = bonds_.a.data();
-    const std::uint32_t *__restrict b    = bonds_.b.data();
-    const BondCoefficients *__restrict c = bonds_.coefficients.data();
-    const double *__restrict rest        = bonds_.rest_length.data();
-    BondState *__restrict state          = bonds_.state.data();
-    BondLoad *__restrict load            = bonds_.load.data();
-    int *__restrict breaks               = bond_breaks_.data();
-    int any = 0;
-    // Every bond, broken or not (a broken part has zero coefficients): no branches, so that
-    // the loop vectorises. Breakage is rare and fixed up after.
-#pragma omp parallel for simd schedule(static) reduction(| : any) if (n_bonds > settings_.min_spheres_for_threads)
-    for (long k = 0; k < n_bonds; ++k)
-    {
-      const std::uint32_t i = a[k], j = b[k];
-      breaks[k] = bond_step<Increment>(c[k], x[j] - x[i], v[j] - v[i], omega[i], omega[j], rest[k], dt, state[k],
-                                       load[k]);
-      any |= breaks[k];
-    }
-    if (!any)
-      return;
-    double released = 0.;
-    for (std::size_t k = 0; k < bonds_.size(); ++k)
-      if (bond_breaks_[k])
-      {
-        const std::uint32_t i = bonds_.a[k], j = bonds_.b[k];
-        const Vec3          dx = x[j] - x[i];
-        break_bond_parts(bond_breaks_[k], bond_laws_[bonds_.law[k]], bonds_.section[k],
-                         norm(dx) - bonds_.rest_length[k], bonds_.coefficients[k], bonds_.state[k],
-                         bonds_.intact[k], released);
-        bond_step<false>(bonds_.coefficients[k], dx, v[j] - v[i], omega[i], omega[j], bonds_.rest_length[k], dt,
-                         bonds_.state[k], bonds_.load[k]);
-      }
-    released_by_breakage_ += released;
-    bonds_broke_ = true;
   }
 
   std::size_t Simulation::add_clump(const std::uint32_t shape_index, const double density,
@@ -1061,7 +1010,8 @@ namespace interlock::dem
       bond_breaks_.resize(bonds_.size());
       compute_bond_loads(kick != Kick::none);
     }
-    const BondLoad      *bond_load_of = bonds_.load.data();
+    const double        *bond_load_col    = bonds_.load.data();
+    const std::size_t    bond_load_stride = bonds_.load.stride();
     const std::uint32_t *bond_offset  = bond_offset_.data();
     const std::uint32_t *bond_entry   = bond_entry_.data();
     const bool           has_bonds    = !bond_entry_.empty();
@@ -1112,7 +1062,7 @@ namespace interlock::dem
       if (has_bonds)
         for (std::uint32_t e = bond_offset[i]; e < bond_offset[i + 1]; ++e)
         {
-          const BondLoad &load = bond_load_of[bond_entry[e] >> 1];
+          const BondLoad load = Columns<BondLoad>::load(bond_load_col, bond_load_stride, bond_entry[e] >> 1);
           if (bond_entry[e] & 1u)
           {
             f -= load.force_on_a;
