@@ -1,17 +1,14 @@
 // Timing driver for bench/bond_cost.sh: the cost of a parallel bond per bond-step on a
 // 300 × 300 mm TG1 sheet (4001 spheres, 4104 bonds), against the cost of a sphere–sphere
-// contact per contact-step, measured twice: on a cubic lattice of about the same number of
-// spheres, and on the same sheet with its spheres grown until they touch where the bonds were
-// (as many contacts as bonds, the same neighbours and memory order). Not a test.
+// contact per contact-step on a cubic lattice of the same number of spheres. Not a test.
 //
 //   bond_cost_bench [steps=20000] [repeats=3]
 //
 // Each cost is a difference of two runs of the same spheres, so that what every sphere costs
 // (integration, neighbour-list bookkeeping) cancels:
-//   bond          = (sheet with bonds − same spheres without bonds) / (bonds × steps),
-//   contact       = (lattice overlapping by 0.1 % − same lattice spaced apart beyond the skin)
-//                   / (contacts × steps),
-//   sheet contact = (sheet touching at its links − same spheres without bonds) / (contacts × steps).
+//   bond    = (sheet with bonds − same spheres without bonds) / (bonds × steps),
+//   contact = (lattice overlapping by 0.1 % − same lattice spaced apart beyond the skin)
+//             / (contacts × steps).
 // Both systems vibrate slightly (random velocities of 1 mm/s) so that nothing is at rest.
 // Best of `repeats` for each run (the machine is shared).
 
@@ -70,15 +67,7 @@ namespace
     return best / steps;
   }
 
-  /** The TG1 sheet: its spheres bonded, or not, or not bonded but touching where bonds would be. */
-  enum class Sheet
-  {
-    bonded,
-    apart,   ///< radii × 0.999: no bond and no contact
-    touching ///< radii × @p touch: an ordinary contact at each rib link instead of a bond
-  };
-
-  std::unique_ptr<Simulation> sheet(const Sheet kind, const double dt, const double touch = 1.)
+  std::unique_ptr<Simulation> sheet(const bool with_bonds, const double dt)
   {
     SimulationSettings s;
     s.time_step = dt;
@@ -86,11 +75,11 @@ namespace
     auto               sim   = std::make_unique<Simulation>(contacts(), s);
     const GeogridSheet sheet = build_geogrid_sheet(geogrid_preset("TG1"), 0., 0.3, 0., 0.3, 0.);
     const std::uint8_t law   = sim->add_bond_law(bond());
-    if (kind == Sheet::bonded)
+    if (with_bonds)
       add_geogrid(*sim, sheet, 800., law, 0, 0);
     else
       for (std::size_t i = 0; i < sheet.n_spheres(); ++i)
-        sim->spheres().add(i, sheet.centre[i], (kind == Sheet::apart ? 0.999 : touch) * sheet.radius[i], 800.);
+        sim->spheres().add(i, sheet.centre[i], 0.999 * sheet.radius[i], 800.);
     jiggle(*sim, 1);
     sim->setup();
     return sim;
@@ -131,8 +120,8 @@ int main(int argc, char **argv)
     dt = 0.15 * probe.critical_time_step();
   }
 
-  auto         bonded   = sheet(Sheet::bonded, dt);
-  auto         unbonded = sheet(Sheet::apart, dt);
+  auto         bonded   = sheet(true, dt);
+  auto         unbonded = sheet(false, dt);
   const double t_bonded = seconds_per_step(*bonded, steps, repeats);
   const double t_free   = seconds_per_step(*unbonded, steps, repeats);
   const double n_bonds  = static_cast<double>(bonded->bonds().size());
@@ -147,30 +136,13 @@ int main(int argc, char **argv)
   const double t_apart    = seconds_per_step(*apart, steps, repeats);
   const double contact_ns = 1e9 * (t_touch - t_apart) / n_contacts;
 
-  // The same sheet with contacts where the bonds were: radii grown until there are as many
-  // sphere–sphere contacts as bonds (the links of the ribs), in the same memory order.
-  double touch = 1.;
-  for (; touch < 1.2; touch *= 1.002)
-  {
-    auto probe = sheet(Sheet::touching, dt, touch);
-    if (probe->contacts().size() >= bonded->bonds().size())
-      break;
-  }
-  auto         touching_sheet = sheet(Sheet::touching, dt, touch);
-  const double n_sheet_contacts = static_cast<double>(touching_sheet->contacts().size());
-  const double t_sheet_touch    = seconds_per_step(*touching_sheet, steps, repeats);
-  const double sheet_contact_ns = 1e9 * (t_sheet_touch - t_free) / n_sheet_contacts;
-  std::printf("sheet_contact_cost radius_factor %.4f contacts %.0f ns_per_contact_step %.2f\n", touch,
-              n_sheet_contacts, sheet_contact_ns);
-
   std::printf("bond_cost spheres %zu bonds %.0f steps %d ns_per_bond_step %.2f sheet_ns_per_sphere_step %.2f "
               "unbonded_ns_per_sphere_step %.2f\n",
               bonded->spheres().size(), n_bonds, steps, bond_ns, 1e9 * t_bonded / bonded->spheres().size(),
               1e9 * t_free / unbonded->spheres().size());
   std::printf("contact_cost spheres %zu contacts %.0f ns_per_contact_step %.2f\n", touching->spheres().size(),
               n_contacts, contact_ns);
-  std::printf("RESULT bond_ns %.2f contact_ns %.2f ratio %.2f sheet_contact_ns %.2f sheet_ratio %.2f (bond broken: %zu)\n",
-              bond_ns, contact_ns, bond_ns / contact_ns, sheet_contact_ns, bond_ns / sheet_contact_ns,
-              bonded->n_broken_bonds());
+  std::printf("RESULT bond_ns %.2f contact_ns %.2f ratio %.2f (bond broken: %zu)\n", bond_ns, contact_ns,
+              bond_ns / contact_ns, bonded->n_broken_bonds());
   return 0;
 }

@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # Bond speed (issue: a bond must not cost more than 2x a sphere-sphere contact): ns per
 # bond-step on a 300 x 300 mm TG1 sheet against ns per contact-step on a lattice of the same
-# size and on the same sheet touching where its bonds were, one thread, each a difference of
-# two runs (see bond_cost.cc). Ends with a RESULT line.
+# size, one thread, each a difference of two runs (see bond_cost.cc). Ends with a RESULT line.
 #   bench/bond_cost.sh   (BUILD_DIR=build; STEPS, REPEATS to change)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
