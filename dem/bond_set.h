@@ -22,7 +22,6 @@ namespace interlock::dem
     static constexpr std::size_t width = Columns<T>::width;
 
     std::size_t size() const { return size_; }
-    bool        empty() const { return size_ == 0; }
     std::size_t stride() const { return capacity_; }
     double       *data() { return data_.data(); }
     const double *data() const { return data_.data(); }

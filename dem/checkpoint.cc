@@ -524,8 +524,7 @@ namespace interlock::dem
     for (std::size_t k = 0; bonds_ok && k < n_bonds; ++k)
       bonds_ok = bonds_.a[k] < n && bonds_.b[k] < n && bonds_.law[k] < bond_laws_.size();
     AssertThrow(bonds_ok, ExcMessage("The bond arrays in '" + path + "' are inconsistent: the file is damaged."));
-    bonds_.coefficients.assign({});
-    bonds_.coefficients.resize(n_bonds);
+    bonds_.coefficients.resize(n_bonds); // every record is set below
     for (std::size_t k = 0; k < n_bonds; ++k)
       bonds_.coefficients.set(k, intact_coefficients(BondCoefficients::of(bond_laws_[bonds_.law[k]], bonds_.section[k],
                                                                           s.radius[bonds_.a[k]], s.radius[bonds_.b[k]]),

@@ -28,12 +28,7 @@ namespace
     p.domain.cell_size = 0.1;
     p.domain.layers    = {layer("block", 2., material(100.e6, 0.25, 2000.))};
     p.gravity          = 0.;
-    p.face_conditions  = {{FaceCondition::free,
-                          FaceCondition::free,
-                          FaceCondition::free,
-                          FaceCondition::free,
-                          FaceCondition::fixed,
-                          FaceCondition::free}};
+    p.face_conditions = base_fixed_faces();
     // First bending/axial periods are ~10–40 ms: 5e-4 s resolves them; higher modes are
     // not resolved, which the average-acceleration rule tolerates without energy error.
     p.time_step        = 5e-4;

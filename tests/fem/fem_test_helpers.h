@@ -9,7 +9,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <string>
+#include <vector>
 
 namespace interlock::fem::test
 {
@@ -142,6 +144,32 @@ namespace interlock::fem::test
     const double a = series[k - 1], b = series[k], c = series[k + 1];
     const double shift = 0.5 * (a - c) / (a - 2. * b + c);
     return (k + shift) * dt;
+  }
+
+  /** Faces of a box model: the base (z_min) fixed, the other five free. */
+  inline std::array<FaceCondition, 6>
+  base_fixed_faces()
+  {
+    return {{FaceCondition::free,
+             FaceCondition::free,
+             FaceCondition::free,
+             FaceCondition::free,
+             FaceCondition::fixed,
+             FaceCondition::free}};
+  }
+
+  /** The points (x, y, z) of every combination of the given coordinates. */
+  inline std::vector<Point3>
+  grid_points(const std::initializer_list<double> xs,
+              const std::initializer_list<double> ys,
+              const std::initializer_list<double> zs)
+  {
+    std::vector<Point3> points;
+    for (const double x : xs)
+      for (const double y : ys)
+        for (const double z : zs)
+          points.push_back({{x, y, z}});
+    return points;
   }
 } // namespace interlock::fem::test
 

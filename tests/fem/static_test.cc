@@ -194,11 +194,9 @@ namespace
       strain[d] = (sigma[d] - nu * (sigma[(d + 1) % 3] + sigma[(d + 2) % 3])) / E;
     const Point3 origin = {{0., 0., -1.}};
 
-    std::vector<Point3> points;
-    for (const double x : {0.05, 0.21, 0.5, 0.77, 0.95})
-      for (const double y : {0.13, 0.36, 0.81})
-        for (const double z : {-0.97, -0.55, -0.31, -0.12, -0.02})
-          points.push_back({{x, y, z}});
+    const std::vector<Point3> points = grid_points({0.05, 0.21, 0.5, 0.77, 0.95},
+                                                   {0.13, 0.36, 0.81},
+                                                   {-0.97, -0.55, -0.31, -0.12, -0.02});
     const std::vector<PointValues> values = solid.point_values(points);
     double                         u_scale = 0., worst_u = 0., worst_sigma = 0.;
     for (std::size_t k = 0; k < points.size(); ++k)
@@ -238,12 +236,7 @@ namespace
     // exact solution u = (τ/μ (z − z0), 0, 0) has a rotation besides its strain; σ_xz = τ is the
     // only stress.
     ElasticSolidParameters p = distorted_cube(degree, Box3{{{0.6, 0., -1.}}, {{1., 0.4, -0.6}}});
-    p.face_conditions            = {{FaceCondition::free,
-                          FaceCondition::free,
-                          FaceCondition::free,
-                          FaceCondition::free,
-                          FaceCondition::fixed,
-                          FaceCondition::free}};
+    p.face_conditions = base_fixed_faces();
     const double tau = 30.e3;
     const std::pair<unsigned int, std::array<double, 3>> tractions[] = {
       {boundary_id::top, {{tau, 0., 0.}}},
@@ -263,11 +256,9 @@ namespace
     solid.solve_static(0.);
 
     const double mu = 50.e6 / (2. * (1. + 0.3)), z0 = -1.;
-    std::vector<Point3> points;
-    for (const double x : {0.03, 0.29, 0.5, 0.71, 0.97})
-      for (const double y : {0.11, 0.47, 0.89})
-        for (const double z : {-0.98, -0.66, -0.41, -0.17, -0.01})
-          points.push_back({{x, y, z}});
+    const std::vector<Point3> points = grid_points({0.03, 0.29, 0.5, 0.71, 0.97},
+                                                   {0.11, 0.47, 0.89},
+                                                   {-0.98, -0.66, -0.41, -0.17, -0.01});
     const std::vector<PointValues> values = solid.point_values(points);
     const double                   u_scale = tau / mu; // u_x at the top
     double                         worst_u = 0., worst_sigma = 0.;
