@@ -92,6 +92,11 @@ namespace interlock::dem
     prm.declare_entry("Maximum consolidation time", "0.5", Patterns::Double(0.),
                       "Simulated time allowed for the platen servo to bring the specimen to the normal "
                       "stress before shearing (s).");
+    prm.declare_entry("Consolidation creep", "0.01", Patterns::Double(0.),
+                      "Consolidation also waits until the platen, still settling under sigma_n, moves "
+                      "slower than this fraction of the shear speed (mean over 2 ms): a specimen sheared "
+                      "while it still compacts is looser the faster it is sheared. 0: sigma_n alone "
+                      "decides (within 2 % for three 2-ms means). consolidation.csv records the approach.");
     prm.declare_entry("Servo gain", "0.5", Patterns::Double(0., 1.),
                       "alpha of the PFC-style platen servo (v = G (sigma - target), G = alpha A / (k N_c dt)).");
     prm.declare_entry("Servo maximum speed", "50", Patterns::Double(0.), "Largest platen speed (mm/s).");
@@ -101,7 +106,8 @@ namespace interlock::dem
     prm.declare_entry("Gap", "0", Patterns::Double(0.),
                       "Gap between the halves (mm): the upper half's sides start this far above the shear "
                       "plane so that the geogrid passes under them. 0: 1.25 x the largest junction sphere "
-                      "radius of the configured geogrids (the same for every test of a study).");
+                      "radius of the configured geogrids (the same for every test of a study; with "
+                      "Configurations = none alone it is 0, so set it to compare with a reinforced study).");
     prm.declare_entry("Clamp width", "10", Patterns::Double(0.),
                       "Geogrid spheres closer than this to the box sides (mm) are clamped to the lower half.");
     prm.declare_entry("Geogrid mass scaling", "1", Patterns::Double(1.),
@@ -154,6 +160,7 @@ namespace interlock::dem
     record_interval = 1e-3 * prm.get_double("Record interval");
     AssertThrow(record_interval > 0., ExcMessage("Direct shear/Record interval must be > 0 mm."));
     max_consolidation_time = prm.get_double("Maximum consolidation time");
+    consolidation_creep    = prm.get_double("Consolidation creep");
     servo_gain             = prm.get_double("Servo gain");
     servo_max_speed        = 1e-3 * prm.get_double("Servo maximum speed");
     servo_integral_time    = prm.get_double("Servo integral time");
@@ -584,6 +591,8 @@ namespace interlock::dem
       out << "test " << r.test.label() << ": " << r.n_grains << " grains (" << r.n_removed_grains
           << " left out where the geogrid lies), geogrid " << r.n_geogrid_spheres << " spheres, " << r.n_geogrid_bonds
           << " bonds; time step " << fmt(r.time_step) << " s\n"
+          << "  shear speed " << fmt(1e3 * r.shear_speed) << " mm/s, gap between the halves " << fmt(1e3 * r.gap)
+          << " mm (the upper half's sides start that far above the shear plane)\n"
           << "  D50 of the grains " << fmt(1e3 * r.d50) << " mm, inertial number " << fmt(r.inertial_number)
           << (r.inertial_number > 1e-3 ? " (above 1e-3: not quasi-static)" : " (quasi-static: < 1e-3)") << "\n"
           << "  peak tau/sigma_n " << fmt(r.peak_ratio, "%.4f") << " at shear strain " << fmt(100. * r.strain_at_peak)
@@ -644,6 +653,8 @@ namespace interlock::dem
     const double rho  = sim.clumps().mass[0] / sim.clump_bodies()[sim.clumps().shape[0]].solid_volume;
     const double band = sp.shear_band_thickness > 0. ? sp.shear_band_thickness : 10. * res.d50;
     res.inertial_number = sp.shear_speed / band * res.d50 * std::sqrt(rho / test.normal_stress);
+    res.shear_speed     = sp.shear_speed;
+    res.gap             = g.gap;
     AssertThrow(res.inertial_number <= sp.max_inertial_number,
                 ExcMessage("Direct shear/Shear speed = " + fmt(1e3 * sp.shear_speed) + " mm/s gives an inertial number I = " +
                            fmt(res.inertial_number) + " at sigma_n = " + fmt(1e-3 * test.normal_stress) +
@@ -655,8 +666,9 @@ namespace interlock::dem
     if (system.has_geogrid)
       log << ", geogrid " << res.n_geogrid_spheres << " spheres / " << res.n_geogrid_bonds << " bonds ("
           << system.n_removed << " grains left out where it lies)";
-    log << "; time step " << fmt(dt) << " s (" << sim.critical_time_step_origin() << "), inertial number "
-        << fmt(res.inertial_number) << '\n';
+    log << "; time step " << fmt(dt) << " s (" << sim.critical_time_step_origin() << "), shear speed "
+        << fmt(1e3 * sp.shear_speed) << " mm/s, inertial number " << fmt(res.inertial_number)
+        << ", gap between the halves " << fmt(1e3 * g.gap) << " mm\n";
     const double h0 = sim.walls()[system.box.platen].vertex(0).z - g.origin.z;
     if (std::abs(h0 - g.height) > 0.05 * g.height)
       log << "direct shear: warning: the specimen is " << fmt(1e3 * h0) << " mm high in a " << fmt(1e3 * g.height)
@@ -686,19 +698,42 @@ namespace interlock::dem
 
       sim.set_servo(servo);
       const std::uint64_t block   = std::max<std::uint64_t>(50, static_cast<std::uint64_t>(2e-3 / dt));
-      int                 settled = 0;
+      const double        creep_limit = sp.consolidation_creep * sp.shear_speed;
+      std::ofstream       approach;
+      if (!directory.empty())
+      {
+        approach.open(fs::path(directory) / "consolidation.csv");
+        approach << "# consolidation of " << test.label() << ": means over " << fmt(block * dt) << " s blocks; "
+                 << "platen_speed = its downward speed over the block; the test shears from the last row\n"
+                 << "time_s,sigma_n_platen_kPa,platen_z_mm,platen_speed_mm_s,coordination,E_kinetic_J\n";
+      }
+      int    settled = 0;
+      double e = 0., creep = 0.;
       while (settled < 3 || sim.time() < 0.01)
       {
-        const double e = std::abs(run_sampled(sim, system.box, block, 20).sigma_platen - test.normal_stress) /
-                         test.normal_stress;
-        settled = e < 0.02 ? settled + 1 : 0;
+        const double z_before = sim.walls()[system.box.platen].vertex(0).z;
+        const double t_before = sim.time();
+        const double sigma    = run_sampled(sim, system.box, block, 20).sigma_platen;
+        const double z_after  = sim.walls()[system.box.platen].vertex(0).z;
+        e     = std::abs(sigma - test.normal_stress) / test.normal_stress;
+        creep = (z_before - z_after) / (sim.time() - t_before);
+        if (approach.is_open())
+          approach << sim.time() << ',' << 1e-3 * sigma << ',' << 1e3 * (z_after - g.origin.z) << ',' << 1e3 * creep
+                   << ',' << grain_coordination(sim) << ',' << sim.energies().kinetic() << '\n';
+        settled = e < 0.02 && (creep_limit == 0. || std::abs(creep) < creep_limit) ? settled + 1 : 0;
         AssertThrow(sim.time() <= sp.max_consolidation_time,
-                    ExcMessage("Direct shear " + test.label() + ": the platen servo did not hold sigma_n within 2 % "
-                               "(mean over 2 ms) within Direct shear/Maximum consolidation time = " + fmt(sp.max_consolidation_time) +
-                               " s (error now " + fmt(100. * e) + " %). Raise it, or Direct shear/Servo maximum speed."));
+                    ExcMessage("Direct shear " + test.label() + ": the platen servo did not hold sigma_n within 2 % " +
+                               (creep_limit > 0. ? "with the platen creeping slower than " + fmt(1e3 * creep_limit) +
+                                                     " mm/s (Direct shear/Consolidation creep x Shear speed) "
+                                                 : std::string()) +
+                               "(means over 2 ms) within Direct shear/Maximum consolidation time = " +
+                               fmt(sp.max_consolidation_time) + " s (error now " + fmt(100. * e) + " %, creep " +
+                               fmt(1e3 * creep) + " mm/s). Raise it, or Direct shear/Servo maximum speed."));
       }
+      approach.close();
       log << "direct shear " << test.label() << ": consolidated at sigma_n " << fmt(1e-3 * sim.servo_stress(system.box.platen))
-          << " kPa after " << fmt(sim.time()) << " s\n";
+          << " kPa after " << fmt(sim.time()) << " s (platen creep " << fmt(1e3 * creep) << " mm/s, coordination "
+          << fmt(grain_coordination(sim)) << ")\n";
 
       const double z0 = sim.walls()[system.box.platen].vertex(0).z;
       double       upper = 0.;

@@ -32,6 +32,7 @@ namespace interlock::dem
     double max_shear_strain  = 0.10;   ///< Δx / L at the end
     double record_interval   = 0.5e-3; ///< m of shear displacement between rows of series.csv
     double max_consolidation_time = 0.5; ///< s of simulated time for the servo to settle
+    double consolidation_creep    = 0.01; ///< end consolidation once the platen creeps slower than this × shear speed (0: off)
     double servo_gain        = 0.5;    ///< α of the PFC servo
     double servo_max_speed   = 0.05;   ///< m/s
     double servo_integral_time = 0.002; ///< s, the servo's integral term (0: proportional, PFC)
@@ -112,6 +113,7 @@ namespace interlock::dem
     std::vector<ShearProfile> profiles;
     std::size_t n_grains = 0, n_removed_grains = 0, n_geogrid_spheres = 0, n_geogrid_bonds = 0;
     double time_step = 0., inertial_number = 0., d50 = 0., upper_weight_stress = 0.;
+    double shear_speed = 0., gap = 0.; ///< as run (m/s, m): Gap = 0 resolves from the configured grids
     double wall_seconds = 0.;
     double peak_ratio = 0., strain_at_peak = 0., residual_ratio = 0.;
     double max_dilation = 0.;          ///< largest normal strain

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The direct shear scenario as CI runs it: the quick example (an unreinforced and a TG1
 # specimen of the same grains, prepared in the box with the grid in place, sheared at 6.7 kPa)
-# runs; tau from the upper and lower halves agree within 5 %; the unreinforced dense specimen
-# shows a peak and dilation; TG1 dilates at least 10 % less than unreinforced; outputs and
-# plots exist and parse. Bad input (sigma_n <= 0, a shear speed with I > 0.1, a specimen from
-# another box, a geogrid that does not fit) fails naming the entry and leaves nothing that
+# runs; consolidation ends with the platen at rest; tau from the upper and lower halves agree
+# within 5 %; the unreinforced dense specimen shows a peak and dilation; TG1 dilates at least
+# 10 % less than unreinforced; outputs and plots exist and parse. Bad input (sigma_n <= 0, a
+# shear speed with I > 0.1, a consolidation that cannot settle in the time allowed, a specimen
+# from another box, a geogrid that does not fit) fails naming the entry and leaves nothing that
 # looks finished.
 #   direct_shear_runs.sh INTERLOCK_EXECUTABLE REPOSITORY_ROOT
 set -u
@@ -29,11 +30,23 @@ for f in summary.csv summary.md used_parameters.prm specimen_unreinforced/specim
   check "quick example wrote $f" test -s "$out/$f"
 done
 for t in unreinforced_6.7kPa TG1_6.7kPa; do
-  for f in series.csv profiles.csv summary.txt particles.pvd walls.pvd contacts.pvd; do
+  for f in series.csv profiles.csv consolidation.csv summary.txt particles.pvd walls.pvd contacts.pvd; do
     check "$t wrote $f" test -s "$out/$t/$f"
   done
 done
 check "TG1 wrote its bonds" test -s "$out/TG1_6.7kPa/bonds.pvd"
+# Consolidation ends at rest: the platen, still settling under sigma_n, creeps slower than
+# Consolidation creep (default 0.01) x the shear speed (50 mm/s) in the last 2-ms block. Before
+# this criterion shearing began with the platen still moving down at ~30 mm/s (coordination 3.3
+# where the specimen at rest has 4.5).
+for t in unreinforced_6.7kPa TG1_6.7kPa; do
+  check "$t: consolidation.csv ends with the platen slower than 0.5 mm/s at sigma_n within 2 %" /usr/bin/python3 -c "
+import csv, sys
+rows = list(csv.DictReader(l for l in open('$out/$t/consolidation.csv') if not l.startswith('#')))
+last = rows[-1]
+ok = len(rows) >= 5 and abs(float(last['platen_speed_mm_s'])) < 0.5 and abs(float(last['sigma_n_platen_kPa']) / 6.7 - 1) < 0.02
+sys.exit(0 if ok else 1)"
+done
 check "no FAILED.txt after success" test ! -e "$out/FAILED.txt"
 # summary.csv columns: 1 test, 4 peak, 6 residual, 7 max dilation, 13 tau upper/lower mismatch.
 check "tau from the upper and lower halves agree within 5 %" awk -F, \
@@ -81,6 +94,7 @@ bad() { # NAME EXPECTED-TEXT SED-EXPRESSION
 bad sigma "Direct shear/Normal stresses" "s|  set Normal stresses       = 6.7|  set Normal stresses       = 0|"
 bad fast "Maximum inertial number" "s|  set Shear speed           = 50|  set Shear speed           = 5000\n  $specimen|"
 check "fast: FAILED.txt says why" grep -q "inertial number" "$work/fast/FAILED.txt"
+bad unsettled "Direct shear/Maximum consolidation time" "s|  set Shear speed           = 50|  set Shear speed           = 50\n  set Maximum consolidation time = 0.05\n  $specimen|"
 bad otherbox "was prepared in a box" "s|  set Box size              = 150, 150, 100|  set Box size              = 200, 200, 100\n  $specimen|"
 bad biggrid "does not fit the shear box" "s|  set Box size              = 150, 150, 100|  set Box size              = 30, 30, 100\n  $specimen|"
 finish "direct shear runs"
