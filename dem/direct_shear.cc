@@ -604,8 +604,13 @@ namespace interlock::dem
           << "  checks: servo sigma_n error max " << fmt(100. * r.servo_error) << " % (mean "
           << fmt(100. * r.servo_mean_error) << " %) after 0.5 % strain; tau upper vs lower "
           << fmt(100. * r.tau_mismatch) << " %; contact vs boundary stress " << fmt(100. * r.stress_check)
-          << " % (5 % allowed); energy balance " << fmt(100. * r.energy_error) << " % of the wall work\n"
-          << "  wall time " << fmt(r.wall_seconds) << " s\n";
+          << " % (5 % allowed); energy balance " << fmt(100. * r.energy_error) << " % of the wall work\n";
+      if (r.stress_check > 0.05)
+        out << "  warning: around the peak the contacts in the specimen carry " << fmt(100. * r.stress_check)
+            << " % more or less vertical stress than the platen and base (5 % allowed): the peak is not the "
+               "specimen's response; most likely a grain jammed between a wall of the box and the clamped geogrid "
+               "or the other half (open particles.pvd and contacts.pvd, and read series.csv around the peak)\n";
+      out << "  wall time " << fmt(r.wall_seconds) << " s\n";
       return out.str();
     }
   } // namespace
@@ -945,13 +950,15 @@ namespace interlock::dem
            << fmt(r.peak_dilation_angle, "%.1f") << " | " << (ref ? fmt(c.efficiency, "%.3f") : std::string("–")) << " | "
            << fmt(c.interface_force, "%.2f") << " | " << fmt(1e3 * c.zone_depth, "%.0f") << " | "
            << fmt(100. * r.servo_error, "%.2f") << " % | " << fmt(100. * r.tau_mismatch, "%.1f") << " % | "
-           << fmt(100. * r.stress_check, "%.1f") << " % |\n";
+           << fmt(100. * r.stress_check, "%.1f") << " %" << (r.stress_check > 0.05 ? " ⚠" : "") << " |\n";
       }
       md << "\nσn is the applied platen stress; α = tan δ / tan φ against the unreinforced test at the same σn; "
             "interface force: mean normal force of contacts in the slice at the shear plane at the profile strain "
             "nearest 5 %; zone depth: furthest distance from the plane to which that profile stays 10 % above the "
             "unreinforced one. Checks: largest servo error after 0.5 % strain, |τ_upper − τ_lower| / τ_upper and "
-            "|σzz(contacts) − σzz(boundary)| / σzz(boundary) around the peak.\n";
+            "|σzz(contacts) − σzz(boundary)| / σzz(boundary) around the peak. ⚠: that check exceeds 5 %, so "
+            "the peak is not the specimen's response (most likely a grain jammed against a wall or the clamped "
+            "geogrid: see the test's summary.txt).\n";
       log << "direct shear: written to " << dir << " (summary.csv, summary.md, one directory per test); plot with "
           << "/usr/bin/python3 examples/direct_shear/plot_direct_shear.py " << dir << '\n';
       return all;
