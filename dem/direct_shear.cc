@@ -585,6 +585,9 @@ namespace interlock::dem
       res.energy_error  = work > 0. ? std::abs(s.back().energy_error) / work : 0.;
     }
 
+    /** Largest |σzz(contacts) − σzz(boundary)| / σzz(boundary) around the peak of a sound test. */
+    constexpr double stress_check_limit = 0.05;
+
     std::string summary_text(const ShearTestResult &r)
     {
       std::ostringstream out;
@@ -605,7 +608,7 @@ namespace interlock::dem
           << fmt(100. * r.servo_mean_error) << " %) after 0.5 % strain; tau upper vs lower "
           << fmt(100. * r.tau_mismatch) << " %; contact vs boundary stress " << fmt(100. * r.stress_check)
           << " % (5 % allowed); energy balance " << fmt(100. * r.energy_error) << " % of the wall work\n";
-      if (r.stress_check > 0.05)
+      if (r.stress_check > stress_check_limit)
         out << "  warning: around the peak the contacts in the specimen carry " << fmt(100. * r.stress_check)
             << " % more or less vertical stress than the platen and base (5 % allowed): the peak is not the "
                "specimen's response; most likely a grain jammed between a wall of the box and the clamped geogrid "
@@ -950,7 +953,7 @@ namespace interlock::dem
            << fmt(r.peak_dilation_angle, "%.1f") << " | " << (ref ? fmt(c.efficiency, "%.3f") : std::string("–")) << " | "
            << fmt(c.interface_force, "%.2f") << " | " << fmt(1e3 * c.zone_depth, "%.0f") << " | "
            << fmt(100. * r.servo_error, "%.2f") << " % | " << fmt(100. * r.tau_mismatch, "%.1f") << " % | "
-           << fmt(100. * r.stress_check, "%.1f") << " %" << (r.stress_check > 0.05 ? " ⚠" : "") << " |\n";
+           << fmt(100. * r.stress_check, "%.1f") << " %" << (r.stress_check > stress_check_limit ? " ⚠" : "") << " |\n";
       }
       md << "\nσn is the applied platen stress; α = tan δ / tan φ against the unreinforced test at the same σn; "
             "interface force: mean normal force of contacts in the slice at the shear plane at the profile strain "
