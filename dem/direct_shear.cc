@@ -42,10 +42,19 @@ namespace interlock::dem
   {
     const ShearBoxGeometry &g  = sp.box;
     const double            rj = 0.5 * geometry.junction_sphere_diameter();
+    const Vec3              lo = g.origin, hi = g.origin + Vec3{g.length, g.width, g.height};
     try
     {
-      return build_geogrid_sheet(geometry, g.origin.x + rj, g.origin.x + g.length - rj, g.origin.y + rj,
-                                 g.origin.y + g.width - rj, g.shear_plane_z(), sp.clamp_width);
+      // The sheet inside the box (it throws unless the box holds a complete rib).
+      GeogridSheet inside = build_geogrid_sheet(geometry, lo.x + rj, hi.x - rj, lo.y + rj, hi.y - rj, g.shear_plane_z());
+      if (!sp.clamp_geogrid)
+        return inside;
+      // Clamped: over the box and a pitch beyond each side, so that every side has a row of
+      // junctions outside; cut to the ribs that reach inside, whose outer parts are the clamp.
+      const double beyond = std::max(geometry.pitch_md(), geometry.pitch_xmd()) + rj;
+      return clamp_outside(build_geogrid_sheet(geometry, lo.x - beyond, hi.x + beyond, lo.y - beyond, hi.y + beyond,
+                                               g.shear_plane_z()),
+                           lo.x, hi.x, lo.y, hi.y);
     }
     catch (const std::exception &e)
     {
@@ -108,8 +117,11 @@ namespace interlock::dem
                       "plane so that the geogrid passes under them. 0: 1.25 x the largest junction sphere "
                       "radius of the configured geogrids (the same for every test of a study; with "
                       "Configurations = none alone it is 0, so set it to compare with a reinforced study).");
-    prm.declare_entry("Clamp width", "10", Patterns::Double(0.),
-                      "Geogrid spheres closer than this to the box sides (mm) are clamped to the lower half.");
+    prm.declare_entry("Geogrid clamp", "box sides", Patterns::Selection("box sides|none"),
+                      "How the geogrid is held. box sides: it reaches through the slot between the halves "
+                      "and its parts beyond the box's four sides are clamped to the lower half, as the lab "
+                      "clamps the grid outside the specimen (the grid does not touch the box walls). none: "
+                      "it lies free inside the box and touches the walls.");
     prm.declare_entry("Geogrid mass scaling", "1", Patterns::Double(1.),
                       "Factor S on the geogrid's density for a longer critical time step (light rib "
                       "spheres on stiff bonds set it); the geogrid keeps its true weight (gravity x 1/S). "
@@ -165,7 +177,7 @@ namespace interlock::dem
     servo_max_speed        = 1e-3 * prm.get_double("Servo maximum speed");
     servo_integral_time    = prm.get_double("Servo integral time");
     gap                    = 1e-3 * prm.get_double("Gap");
-    clamp_width            = 1e-3 * prm.get_double("Clamp width");
+    clamp_geogrid          = prm.get("Geogrid clamp") == "box sides";
     geogrid_mass_scaling   = prm.get_double("Geogrid mass scaling");
     geogrid_normal_stiffness     = prm.get_double("Geogrid normal stiffness");
     geogrid_tangential_stiffness = prm.get_double("Geogrid tangential stiffness");
@@ -237,7 +249,12 @@ namespace interlock::dem
       geo.tangential_stiffness = sp.geogrid_tangential_stiffness;
       geo.friction             = sp.geogrid_friction;
       geo.damping              = cap.damping;
-      return ContactModel::linear_with_geogrid(cap, geo, m.linear_wall[0]);
+      ContactModel model = ContactModel::linear_with_geogrid(cap, geo, m.linear_wall[0]);
+      // A clamped grid passes through the box's sides (the slot between the halves) and lies
+      // beyond them on the lower ledge: it must not touch the walls.
+      if (sp.clamp_geogrid)
+        model.linear_wall[1] = LinearSpring{};
+      return model;
     }
 
     /** Grain–grain contacts per grain (pairs of clumps touching, counted once). */
@@ -904,10 +921,10 @@ namespace interlock::dem
                                                      "' does not exist (looked in the working directory and next to "
                                                      "the input file)."));
       }
-      // One specimen per configuration, prepared with its geogrid in place (the grains are
-      // deposited onto and through it, as the lab fills the box over the grid), each serving
-      // every normal stress; or the given file for all (grains crossing a geogrid are then
-      // left out).
+      // One specimen per configuration, prepared as the lab fills the box: the lower half's
+      // grains, then the geogrid on them, then the upper half's grains onto and through it;
+      // each serves every normal stress. Or the given file for all (grains crossing a geogrid
+      // are then left out).
       std::map<std::string, std::string> specimen_of;
       for (const std::string &config : prm.shear.configurations)
       {

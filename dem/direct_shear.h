@@ -37,7 +37,7 @@ namespace interlock::dem
     double servo_max_speed   = 0.05;   ///< m/s
     double servo_integral_time = 0.002; ///< s, the servo's integral term (0: proportional, PFC)
     double gap               = 0.;     ///< m between the halves; 0: 1.25 × the largest junction radius
-    double clamp_width       = 0.01;   ///< m: geogrid spheres this close to the box sides are clamped
+    bool   clamp_geogrid     = true;   ///< the grid reaches beyond the box's sides and is clamped there
     double geogrid_mass_scaling = 1.;  ///< S: geogrid density × S (time step), weight kept (1/S)
     double geogrid_normal_stiffness = 1e6, geogrid_tangential_stiffness = 5e5; ///< N/m, grain–geogrid
     double geogrid_friction  = 0.5;

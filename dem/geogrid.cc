@@ -397,4 +397,51 @@ namespace interlock::dem
     }
     return sheet;
   }
+
+  GeogridSheet clamp_outside(const GeogridSheet &sheet, const double x0, const double x1, const double y0,
+                             const double y1)
+  {
+    const auto inside = [&](const std::uint32_t i) {
+      const Vec3 &p = sheet.centre[i];
+      return p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1;
+    };
+    // A rib is kept when any sphere of its bond chain (its junctions included) is inside.
+    std::vector<std::uint8_t> keep_rib(sheet.n_ribs(), 0);
+    for (const GeogridSheet::Bond &b : sheet.bonds)
+      if (inside(b.a) || inside(b.b))
+        keep_rib[b.rib] = 1;
+    std::vector<std::uint8_t> keep_sphere(sheet.n_spheres(), 0);
+    for (const GeogridSheet::Bond &b : sheet.bonds)
+      if (keep_rib[b.rib])
+        keep_sphere[b.a] = keep_sphere[b.b] = 1;
+
+    constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> new_index(sheet.n_spheres(), none);
+    GeogridSheet               out;
+    for (std::uint32_t i = 0; i < sheet.n_spheres(); ++i)
+      if (keep_sphere[i])
+      {
+        new_index[i] = static_cast<std::uint32_t>(out.centre.size());
+        out.centre.push_back(sheet.centre[i]);
+        out.radius.push_back(sheet.radius[i]);
+        out.role.push_back(sheet.role[i]);
+        out.on_edge.push_back(inside(i) ? 0 : 1);
+      }
+    std::vector<std::uint32_t> new_rib(sheet.n_ribs(), none);
+    for (std::uint32_t r = 0; r < sheet.n_ribs(); ++r)
+      if (keep_rib[r])
+      {
+        new_rib[r]                = static_cast<std::uint32_t>(out.ribs.size());
+        GeogridSheet::Rib rib     = sheet.ribs[r];
+        rib.node_a                = new_index[rib.node_a];
+        rib.node_b                = new_index[rib.node_b];
+        out.ribs.push_back(rib);
+      }
+    for (const GeogridSheet::Bond &b : sheet.bonds)
+      if (keep_rib[b.rib])
+        out.bonds.push_back({new_index[b.a], new_index[b.b], new_rib[b.rib]});
+    AssertThrow(!out.ribs.empty(), ExcMessage("No geogrid rib reaches into the rectangle [" + mm(x0) + ", " + mm(x1) +
+                                              "] x [" + mm(y0) + ", " + mm(y1) + "] mm."));
+    return out;
+  }
 } // namespace interlock::dem

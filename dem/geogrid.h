@@ -163,6 +163,17 @@ namespace interlock::dem
                                    double                 z0,
                                    double                 clamp_width = 0.,
                                    double                 angle       = 0.);
+
+  /**
+   * @p sheet cut to the ribs that reach into the rectangle [x0, x1] × [y0, y1] (a rib sphere
+   * or one of its two junctions with its centre inside), with their junctions; every kept
+   * sphere whose centre lies outside the rectangle gets on_edge = 1. Build a sheet over a
+   * rectangle larger than a box by a pitch and cut it to the box: the sheet then reaches
+   * through the box's sides and is held beyond them, as the lab clamps a grid outside the
+   * specimen. Sphere order (junctions first, then rib by rib), rib and bond order are kept.
+   * Throws when no rib reaches into the rectangle.
+   */
+  GeogridSheet clamp_outside(const GeogridSheet &sheet, double x0, double x1, double y0, double y1);
 } // namespace interlock::dem
 
 #endif

@@ -518,6 +518,73 @@ TEST(GeogridSheet, ClampFlags)
   EXPECT_EQ(std::count(free_sheet.on_edge.begin(), free_sheet.on_edge.end(), 1), 0) << "no clamp, no flags";
 }
 
+// clamp_outside(): a sheet built a pitch beyond the 300 mm box and cut to it. For every preset:
+// each kept rib reaches into the box with its whole bond chain (n + 1 bonds, junction ends),
+// no sphere inside the box is lost, on_edge marks exactly the spheres outside, and every side
+// is crossed by bonds (the clamp holds the grid on all four sides). BG1 by hand: the 39 mm
+// lattice over ±(189 mm + r_j) keeps the aperture-centred 10 × 10 nodes (±19.5 … ±175.5 mm);
+// the corners' ribs and the two outer lines' ribs lie wholly outside, so 8 × 8 inner + 4 × 8
+// outer junctions = 96 and 2 × 8 × 7 inner + 4 × 8 crossing ribs = 144, each 20 rib spheres.
+TEST(GeogridSheet, ClampOutsideTheBox)
+{
+  for (const char *name : {"BG1", "BG2", "TG1"})
+  {
+    SCOPED_TRACE(name);
+    const GeogridGeometry g      = geogrid_preset(name);
+    const double          beyond = 0.5 * box + std::max(g.pitch_md(), g.pitch_xmd()) + 0.5 * g.junction_sphere_diameter();
+    const GeogridSheet    full   = build_geogrid_sheet(g, -beyond, beyond, -beyond, beyond, 0.);
+    const GeogridSheet    s      = clamp_outside(full, -0.5 * box, 0.5 * box, -0.5 * box, 0.5 * box);
+    const auto inside = [](const Vec3 &p) { return std::max(std::abs(p.x), std::abs(p.y)) <= 0.5 * box; };
+
+    std::size_t inside_full = 0, inside_kept = 0;
+    for (const Vec3 &p : full.centre)
+      inside_full += inside(p);
+    for (std::size_t i = 0; i < s.n_spheres(); ++i)
+    {
+      inside_kept += inside(s.centre[i]);
+      EXPECT_EQ(s.on_edge[i] == 1, !inside(s.centre[i])) << "sphere " << i;
+    }
+    EXPECT_EQ(inside_kept, inside_full) << "no sphere inside the box is lost";
+    EXPECT_GT(s.n_spheres(), inside_kept) << "the clamp lies outside";
+    EXPECT_TRUE(std::is_sorted(s.role.begin(), s.role.end())) << "junctions first";
+
+    std::vector<std::size_t> bonds_of(s.n_ribs(), 0), inside_of(s.n_ribs(), 0);
+    double                   crossing[4] = {0., 0., 0., 0.}; // −x, +x, −y, +y
+    for (const GeogridSheet::Bond &b : s.bonds)
+    {
+      ASSERT_LT(b.rib, s.n_ribs());
+      ++bonds_of[b.rib];
+      inside_of[b.rib] += inside(s.centre[b.a]) + inside(s.centre[b.b]);
+      const Vec3 &p = s.centre[b.a], &q = s.centre[b.b];
+      crossing[0] += (p.x < -0.5 * box) != (q.x < -0.5 * box);
+      crossing[1] += (p.x > 0.5 * box) != (q.x > 0.5 * box);
+      crossing[2] += (p.y < -0.5 * box) != (q.y < -0.5 * box);
+      crossing[3] += (p.y > 0.5 * box) != (q.y > 0.5 * box);
+    }
+    for (std::size_t r = 0; r < s.n_ribs(); ++r)
+    {
+      const GeogridSheet::Rib &rib = s.ribs[r];
+      EXPECT_EQ(s.role[rib.node_a], GeogridSheet::Role::junction);
+      EXPECT_EQ(s.role[rib.node_b], GeogridSheet::Role::junction);
+      EXPECT_NEAR(norm(s.centre[rib.node_b] - s.centre[rib.node_a]), rib.length, tol);
+      EXPECT_EQ(bonds_of[r], g.n_rib_spheres(rib.length) + 1) << "rib " << r << " keeps its whole chain";
+      EXPECT_GT(inside_of[r], 0u) << "rib " << r << " reaches into the box";
+    }
+    for (int side = 0; side < 4; ++side)
+      EXPECT_GE(crossing[side], 4.) << "side " << side << " is crossed by the grid";
+
+    if (std::string(name) == "BG1")
+    {
+      EXPECT_EQ(s.n_junctions(), 96u);
+      EXPECT_EQ(s.n_ribs(), 144u);
+      EXPECT_EQ(s.n_spheres(), 96u + 144u * 20u);
+      EXPECT_EQ(s.n_bonds(), 144u * 21u);
+    }
+  }
+  EXPECT_THROW(clamp_outside(sheet_in_box(geogrid_preset("BG1")), 1., 2., 1., 2.), std::exception)
+    << "no rib reaches into a rectangle beside the sheet";
+}
+
 // Each input error a user can make throws, naming the .prm entry (or what to fix).
 TEST(GeogridErrors, NameTheEntry)
 {
