@@ -149,6 +149,9 @@ namespace interlock::dem
         << " kN/m^3, coordination number " << fmt(coordination_number, "%.2f") << "\n"
         << "platen stress " << fmt(1e-3 * platen_stress, "%.2f") << " kPa; simulated " << fmt(deposition_time)
         << " s deposition, " << fmt(compaction_time) << " s compaction, " << fmt(total_time) << " s in all\n";
+    if (layered)
+      out << "obstacles placed on the layer below them; " << n_moved_up
+          << " of its grains reached into them and were deposited above\n";
     return out.str();
   }
 
@@ -167,13 +170,11 @@ namespace interlock::dem
     AssertThrow(p.deposition_friction >= 0.,
                 ExcMessage("Specimen/Deposition friction must be >= 0, got " + fmt(p.deposition_friction) + "."));
     const double gen_height = p.generation_height > 0. ? p.generation_height : 2. * size.z;
-    const Vec3   gen_hi{p.box_hi.x, p.box_hi.y, p.box_lo.z + gen_height};
     const double g          = norm(settings.gravity);
     AssertThrow(g > 0., ExcMessage("Specimen preparation needs gravity (Simulation/Gravity)."));
-
-    auto sim = std::make_unique<Simulation>(with_friction(model, p.deposition_friction), settings);
-    for (const Wall &w : box_walls(p.box_lo, gen_hi))
-      sim->walls().push_back(w);
+    AssertThrow(p.obstacle_centre.size() == p.obstacle_radius.size(),
+                ExcMessage("Specimen: obstacle centres and radii differ in number."));
+    const ContactModel deposition_model = with_friction(model, p.deposition_friction);
 
     // (1) Random sequential addition, largest grains first.
     std::mt19937_64                        rng(p.seed);
@@ -184,44 +185,181 @@ namespace interlock::dem
     double max_bound = 0.;
     for (const ClumpBody &s : p.shapes)
       max_bound = std::max(max_bound, s.bounding_radius() / s.equivalent_diameter());
-    const double  d_max = p.diameters[order.front()];
-    PlacementGrid grid(p.box_lo, gen_hi, 2. * max_bound * d_max);
-    std::uint64_t next_id = 0;
-    AssertThrow(p.obstacle_centre.size() == p.obstacle_radius.size(),
-                ExcMessage("Specimen: obstacle centres and radii differ in number."));
-    for (std::size_t k = 0; k < p.obstacle_centre.size(); ++k)
+    const double d_max  = p.diameters[order.front()];
+    const double margin = 2. * max_bound * d_max;
+
+    // With obstacles (a geogrid at a plane), the lab's sequence: the grains of the layer below
+    // the plane (the same grading: every grain goes below while the layer holds less than its
+    // share of the mass so far) are deposited first; the obstacles are placed on that layer;
+    // the rest are generated above them and deposited onto and through them.
+    const bool  layered = !p.obstacle_centre.empty();
+    double      z_plane = 0.;
+    for (const Vec3 &c : p.obstacle_centre)
+      z_plane += c.z / static_cast<double>(p.obstacle_centre.size());
+    const double lower_share = layered ? std::clamp((z_plane - p.box_lo.z) / size.z, 0., 1.) : 1.;
+    std::vector<double> lower, upper; // grain diameters (m), largest first
     {
-      const std::size_t i = sim->spheres().add(next_id++, p.obstacle_centre[k], p.obstacle_radius[k], p.density);
-      sim->spheres().fix(i);
-      grid.add(p.obstacle_centre[k], p.obstacle_radius[k]);
-    }
-    double        mass = 0.;
-    for (std::size_t k = 0; k < order.size(); ++k)
-    {
-      const double d = p.diameters[order[k]];
-      AssertThrow(d > 0. && std::isfinite(d), ExcMessage("Specimen: grain diameters must be > 0 m."));
-      const std::size_t shape_index = std::min<std::size_t>(p.shapes.size() - 1, static_cast<std::size_t>(u(rng) * p.shapes.size()));
-      const ClumpBody   shape = scaled(p.shapes[shape_index], d / p.shapes[shape_index].equivalent_diameter());
-      const double      R     = shape.bounding_radius();
-      bool              placed = false;
-      for (int attempt = 0; attempt < 2000 && !placed; ++attempt)
+      double all = 0., below = 0.;
+      for (const std::size_t k : order)
       {
-        Vec3 x;
-        for (int c = 0; c < 3; ++c)
-          x[c] = p.box_lo[c] + R + u(rng) * (gen_hi[c] - p.box_lo[c] - 2. * R);
-        const Quaternion q = uniform_rotation(u(rng), u(rng), u(rng));
-        if (gen_hi.x - p.box_lo.x < 2. * R || gen_hi.y - p.box_lo.y < 2. * R || !grid.fits(x, R))
-          continue;
-        grid.add(x, R);
-        sim->add_clump(sim->add_clump_body(shape), p.density, x, q, next_id);
-        next_id += shape.member_offset.size();
-        mass += p.density * shape.solid_volume;
-        placed = true;
+        const double m = std::pow(p.diameters[k], 3);
+        all += m;
+        if (below < lower_share * all)
+          lower.push_back(p.diameters[k]), below += m;
+        else
+          upper.push_back(p.diameters[k]);
       }
-      AssertThrow(placed, ExcMessage("Specimen: grain " + std::to_string(k + 1) + " of " +
-                                     std::to_string(order.size()) + " (d = " + fmt(1e3 * d) +
-                                     " mm) does not fit into the generation region without overlap. "
-                                     "Raise Specimen/Generation height or place fewer grains."));
+    }
+
+    double        mass    = 0.;
+    std::uint64_t next_id = 0;
+    // Generate grains of diameters @p grains in [lo, hi] without overlap with what `grid` holds.
+    const auto generate = [&](Simulation &s, const std::vector<double> &grains, const Vec3 &lo, const Vec3 &hi,
+                              PlacementGrid &grid) {
+      for (std::size_t n = 0; n < grains.size(); ++n)
+      {
+        const double d = grains[n];
+        AssertThrow(d > 0. && std::isfinite(d), ExcMessage("Specimen: grain diameters must be > 0 m."));
+        const std::size_t shape_index = std::min<std::size_t>(p.shapes.size() - 1, static_cast<std::size_t>(u(rng) * p.shapes.size()));
+        const ClumpBody   shape = scaled(p.shapes[shape_index], d / p.shapes[shape_index].equivalent_diameter());
+        const double      R     = shape.bounding_radius();
+        bool              placed = false;
+        for (int attempt = 0; attempt < 2000 && !placed; ++attempt)
+        {
+          Vec3 x;
+          for (int c = 0; c < 3; ++c)
+            x[c] = lo[c] + R + u(rng) * (hi[c] - lo[c] - 2. * R);
+          const Quaternion q = uniform_rotation(u(rng), u(rng), u(rng));
+          if (hi.x - lo.x < 2. * R || hi.y - lo.y < 2. * R || !grid.fits(x, R))
+            continue;
+          grid.add(x, R);
+          s.add_clump(s.add_clump_body(shape), p.density, x, q, next_id);
+          next_id += shape.member_offset.size();
+          mass += p.density * shape.solid_volume;
+          placed = true;
+        }
+        AssertThrow(placed, ExcMessage("Specimen: grain " + std::to_string(n + 1) + " of " +
+                                       std::to_string(grains.size()) + " (d = " + fmt(1e3 * d) +
+                                       " mm) does not fit into the generation region without overlap. "
+                                       "Raise Specimen/Generation height or place fewer grains."));
+      }
+    };
+    const auto new_simulation = [&](const Vec3 &hi) {
+      auto s = std::make_unique<Simulation>(deposition_model, settings);
+      for (const Wall &w : box_walls(p.box_lo, hi))
+        s->walls().push_back(w);
+      return s;
+    };
+    const auto add_obstacles = [&](Simulation &s, PlacementGrid &grid) {
+      for (std::size_t k = 0; k < p.obstacle_centre.size(); ++k)
+      {
+        const std::size_t i = s.spheres().add(next_id++, p.obstacle_centre[k], p.obstacle_radius[k], p.density);
+        s.spheres().fix(i);
+        grid.add(p.obstacle_centre[k], p.obstacle_radius[k]);
+      }
+    };
+
+    double       elapsed = 0.; // s simulated before the current simulation (the lower layer)
+    double       e_rest  = 0.;
+    const double dt      = settings.time_step;
+    const std::uint64_t block = std::max<std::uint64_t>(100, static_cast<std::uint64_t>(0.002 / dt));
+    std::unique_ptr<Simulation> sim;
+    const auto check_time = [&](const char *phase) {
+      AssertThrow(elapsed + sim->time() <= p.max_time,
+                  ExcMessage("Specimen: " + std::string(phase) + " did not finish within Specimen/Maximum time = " +
+                             fmt(p.max_time) + " s of simulated time (kinetic energy " + fmt(kinetic_energy(*sim)) +
+                             " J, at rest below " + fmt(e_rest) + " J). Raise it, or raise the local damping."));
+    };
+    // (2) Deposition until at rest (after the grains have had time to fall from @p height).
+    const auto deposit = [&](const double height, const char *phase) {
+      const double fall_time = std::sqrt(2. * height / g);
+      while (sim->time() < fall_time || kinetic_energy(*sim) > e_rest)
+      {
+        sim->run_steps(block);
+        check_time(phase);
+      }
+    };
+    // At rest when E_kin < rest_criterion × (mass of the grains in the box) g d̄.
+    const double d_mean = std::accumulate(p.diameters.begin(), p.diameters.end(), 0.) / p.diameters.size();
+
+    if (layered)
+    {
+      // The lower layer in a region sized by its share of the generation height.
+      const double height_a = std::max(size.z, lower_share * gen_height + margin);
+      const Vec3   hi_a{p.box_hi.x, p.box_hi.y, p.box_lo.z + height_a};
+      sim = new_simulation(hi_a);
+      PlacementGrid grid_a(p.box_lo, hi_a, margin);
+      generate(*sim, lower, p.box_lo, hi_a, grid_a);
+      sim->setup();
+      e_rest = p.rest_criterion * mass * g * d_mean;
+      deposit(height_a, "deposition of the layer below the obstacles");
+      if (progress)
+        progress("specimen: " + std::to_string(lower.size()) + " grains below the obstacles deposited at t = " +
+                 fmt(sim->time()) + " s");
+
+      // The obstacles on that layer; grains reaching into them go to the upper layer.
+      const Simulation &a = *sim;
+      double z_top = z_plane;
+      for (std::size_t k = 0; k < p.obstacle_centre.size(); ++k)
+        z_top = std::max(z_top, p.obstacle_centre[k].z + p.obstacle_radius[k]);
+      std::vector<std::size_t> keep;
+      for (std::size_t k = 0; k < a.clumps().size(); ++k)
+      {
+        bool hits = false;
+        for (std::uint32_t m = a.clumps().member_offset[k]; m < a.clumps().member_offset[k + 1] && !hits; ++m)
+        {
+          const std::uint32_t i = a.clumps().member[m];
+          for (std::size_t o = 0; o < p.obstacle_centre.size() && !hits; ++o)
+          {
+            const double reach = a.spheres().radius[i] + p.obstacle_radius[o];
+            hits = norm_square(a.spheres().position[i] - p.obstacle_centre[o]) < reach * reach;
+          }
+        }
+        // (setup() may have reordered the clumps: the diameter is the body's own.)
+        if (hits)
+          upper.push_back(a.clump_bodies()[a.clumps().shape[k]].equivalent_diameter());
+        else
+        {
+          keep.push_back(k);
+          for (std::uint32_t m = a.clumps().member_offset[k]; m < a.clumps().member_offset[k + 1]; ++m)
+          {
+            const std::uint32_t i = a.clumps().member[m];
+            z_top = std::max(z_top, a.spheres().position[i].z + a.spheres().radius[i]);
+          }
+        }
+      }
+      report.layered    = true;
+      report.n_moved_up = lower.size() - keep.size();
+      std::stable_sort(upper.begin(), upper.end(), std::greater<>());
+
+      const double height_b = z_top - p.box_lo.z + (1. - lower_share) * gen_height + margin;
+      const Vec3   lo_b{p.box_lo.x, p.box_lo.y, z_top};
+      const Vec3   hi_b{p.box_hi.x, p.box_hi.y, p.box_lo.z + std::max(size.z, height_b)};
+      auto         b = new_simulation(hi_b);
+      PlacementGrid grid_b(lo_b, hi_b, margin);
+      next_id = 0;
+      add_obstacles(*b, grid_b);
+      mass = 0.;
+      for (const std::size_t k : keep)
+      {
+        const ClumpBody &body = a.clump_bodies()[a.clumps().shape[k]];
+        b->add_clump(b->add_clump_body(body), p.density, a.clumps().position[k], a.clumps().orientation[k], next_id);
+        next_id += body.member_offset.size();
+        mass += p.density * body.solid_volume;
+      }
+      generate(*b, upper, lo_b, hi_b, grid_b);
+      elapsed = sim->time();
+      sim     = std::move(b);
+      if (progress)
+        progress("specimen: obstacles placed on it, " + std::to_string(report.n_moved_up) + " grains reaching into " +
+                 "them moved up; " + std::to_string(upper.size()) + " grains generated above");
+    }
+    else
+    {
+      const Vec3 gen_hi{p.box_hi.x, p.box_hi.y, p.box_lo.z + gen_height};
+      sim = new_simulation(gen_hi);
+      PlacementGrid grid(p.box_lo, gen_hi, margin);
+      generate(*sim, lower, p.box_lo, gen_hi, grid); // every grain (lower_share = 1)
     }
     report.n_grains  = sim->clumps().size();
     report.n_spheres = sim->spheres().size();
@@ -229,28 +367,11 @@ namespace interlock::dem
       progress("specimen: " + std::to_string(report.n_grains) + " grains (" + std::to_string(report.n_spheres) +
                " spheres) generated, " + fmt(mass) + " kg");
     sim->setup();
-
-    const double dt         = settings.time_step;
-    const double d_mean     = std::accumulate(p.diameters.begin(), p.diameters.end(), 0.) / p.diameters.size();
-    const double e_rest     = p.rest_criterion * mass * g * d_mean;
-    const auto   check_time = [&](const char *phase) {
-      AssertThrow(sim->time() <= p.max_time,
-                  ExcMessage("Specimen: " + std::string(phase) + " did not finish within Specimen/Maximum time = " +
-                             fmt(p.max_time) + " s of simulated time (kinetic energy " + fmt(kinetic_energy(*sim)) +
-                             " J, at rest below " + fmt(e_rest) + " J). Raise it, or raise the local damping."));
-    };
-    const std::uint64_t block = std::max<std::uint64_t>(100, static_cast<std::uint64_t>(0.002 / dt));
-
-    // (2) Deposition until at rest (after the grains have had time to fall).
-    const double fall_time = std::sqrt(2. * gen_height / g);
-    while (sim->time() < fall_time || kinetic_energy(*sim) > e_rest)
-    {
-      sim->run_steps(block);
-      check_time("deposition");
-    }
-    report.deposition_time = sim->time();
+    e_rest = p.rest_criterion * mass * g * d_mean;
+    deposit(sim->walls()[5].vertex(0).z - p.box_lo.z, "deposition");
+    report.deposition_time = elapsed + sim->time();
     if (progress)
-      progress("specimen: deposited at t = " + fmt(sim->time()) + " s, grains at rest");
+      progress("specimen: deposited at t = " + fmt(report.deposition_time) + " s, grains at rest");
 
     // (3) Lower the platen until the target porosity (or first contact).
     Wall        &platen = sim->walls()[5];
@@ -300,7 +421,7 @@ namespace interlock::dem
       check_time("settling after compaction");
     }
     platen.velocity = {};
-    report.total_time          = sim->time();
+    report.total_time          = elapsed + sim->time();
     report.height              = sim->walls()[5].vertex(0).z - p.box_lo.z;
     report.porosity            = platen_porosity(*sim, p.box_lo, p.box_hi);
     report.dry_unit_weight     = (1. - report.porosity) * p.density * g;

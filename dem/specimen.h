@@ -31,10 +31,13 @@ namespace interlock::dem
     double max_time = 10.;           ///< s of simulated time for the whole preparation
     std::uint32_t seed = 1;          ///< positions, orientations and shape choice
     /**
-     * Fixed spheres already in the box (m), e.g. a geogrid lying at the shear plane: grains are
-     * generated around them and deposited onto and through them, as the lab places a grid and
-     * fills the box over it. They stay in the prepared specimen as fixed spheres of material 0
-     * (global ids 0 … n − 1; the grains' ids follow).
+     * Fixed spheres (m) placed on a layer of the grains, e.g. a geogrid at the shear plane, in
+     * the lab's sequence: the grains of the layer below the obstacles' mean height (their share
+     * of the mass by that height's fraction of the box, the same grading) are generated and
+     * deposited first; grains of that layer reaching into an obstacle move to the upper layer
+     * (SpecimenReport::n_moved_up); the obstacles are placed; the rest of the grains are
+     * generated above both and deposited onto and through them. They stay in the prepared
+     * specimen as fixed spheres of material 0 (global ids 0 … n − 1; the grains' ids follow).
      */
     std::vector<Vec3>   obstacle_centre;
     std::vector<double> obstacle_radius;
@@ -50,6 +53,8 @@ namespace interlock::dem
     double      height = 0.;             ///< m, floor to platen
     double      platen_stress = 0.;      ///< Pa, at the end
     double      deposition_time = 0., compaction_time = 0., total_time = 0.; ///< s simulated
+    bool        layered    = false;      ///< obstacles placed on a lower layer (SpecimenParameters::obstacle_centre)
+    std::size_t n_moved_up = 0;          ///< grains of the lower layer that reached into the obstacles
     std::string summary() const;         ///< a few lines for people
   };
 
@@ -61,7 +66,9 @@ namespace interlock::dem
    * rest; (3) the top platen is lowered at constant speed until the porosity measured from its
    * height reaches the target (or, with no target, until it carries the grains' contact);
    * (4) the friction of @p model is restored, the specimen settles under the held platen, and
-   * the platen follows it down until it carries the grains again (1 % of their weight).
+   * the platen follows it down until it carries the grains again (1 % of their weight). With
+   * obstacles, steps 1–2 run for the layer below them and again for the grains above
+   * (SpecimenParameters::obstacle_centre).
    *
    * @p model is the final contact model (its sphere–sphere friction is replaced by the
    * deposition friction for steps 2–3); @p settings the time loop's. @p progress, if given,

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -164,6 +165,65 @@ TEST(Specimen, CompactsToTargetAndSavedStateContinuesBitwise)
   EXPECT_EQ(differ, 0u);
   EXPECT_EQ(sim->walls()[5].force.z, again.walls()[5].force.z);
   EXPECT_EQ(sim->energies().total(), again.energies().total());
+}
+
+// Obstacles are placed as the lab places a geogrid: on the layer of grains below them. 240
+// grains of 4–6 mm in a 30 × 30 × 45 mm box (as deposited ≈ 43 mm high) and a 4 × 4 net of
+// fixed 1.5 mm spheres at mid-height: the obstacles keep ids 0 … 15 and do not move; no grain ends
+// inside one (overlap below 1 % of its radius: the grains' weight presses ~1e-7 m); about half
+// of the grains (by the mass share of the plane, 1/2) lie below the net, and the lower layer
+// was deposited before the net existed, so none of its grains were shadowed by it.
+TEST(Specimen, ObstaclesArePlacedOnTheLayerBelowThem)
+{
+  SpecimenParameters p = small_box(240);
+  p.generation_height  = 0.3; // three times the 80 grains' region
+  p.box_hi.z           = 0.045;
+  const double       z_net = 0.0225, r_net = 0.00075;
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+    {
+      p.obstacle_centre.push_back({0.00375 + 0.0075 * i, 0.00375 + 0.0075 * j, z_net});
+      p.obstacle_radius.push_back(r_net);
+    }
+  SpecimenReport report;
+  const auto     sim = prepare_specimen(p, grain_contacts(), grain_settings(), report);
+  std::printf("layered:\n%s", report.summary().c_str());
+  EXPECT_TRUE(report.layered);
+  EXPECT_EQ(report.n_grains, 240u);
+
+  const SphereSet &s = sim->spheres();
+  std::size_t      fixed = 0;
+  double           worst = 0.;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s.motion[i] == SphereSet::Motion::fixed)
+    {
+      ++fixed;
+      ASSERT_LT(s.global_id[i], p.obstacle_centre.size());
+      EXPECT_EQ(norm(s.position[i] - p.obstacle_centre[s.global_id[i]]), 0.);
+    }
+    else
+      for (std::size_t k = 0; k < p.obstacle_centre.size(); ++k)
+        worst = std::max(worst, s.radius[i] + r_net - norm(s.position[i] - p.obstacle_centre[k]));
+  EXPECT_EQ(fixed, p.obstacle_centre.size());
+  std::printf("deepest grain overlap with the net %.3g m\n", worst);
+  EXPECT_LT(worst, 0.01 * r_net);
+
+  std::size_t below = 0;
+  for (std::size_t k = 0; k < sim->clumps().size(); ++k)
+    below += sim->clumps().position[k].z < z_net;
+  std::printf("%zu of %zu grains below the net, %zu moved up\n", below, sim->clumps().size(), report.n_moved_up);
+  EXPECT_GT(below, 0.35 * 240);
+  EXPECT_LT(below, 0.65 * 240);
+
+  // The grading is kept: the grains moved up keep their own sizes.
+  std::vector<double> made, asked = p.diameters;
+  for (std::size_t k = 0; k < sim->clumps().size(); ++k)
+    made.push_back(sim->clump_bodies()[sim->clumps().shape[k]].equivalent_diameter());
+  std::sort(made.begin(), made.end());
+  std::sort(asked.begin(), asked.end());
+  ASSERT_EQ(made.size(), asked.size());
+  for (std::size_t k = 0; k < made.size(); ++k)
+    EXPECT_NEAR(made[k], asked[k], 1e-12 * asked[k]) << "grain " << k;
 }
 
 // A target denser than the grains allow stops with a message that says so and what was reached.
