@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The direct shear scenario as CI runs it: the quick example (an unreinforced and a TG1
-# specimen of the same grains, prepared in the box with the grid in place, sheared at 6.7 kPa)
+# specimen of the same grains, the TG1 one prepared in layers with the grid placed on the lower
+# one and clamped outside the box, sheared at 6.7 kPa)
 # runs; consolidation ends with the platen at rest; tau from the upper and lower halves agree
 # within 5 %; the unreinforced dense specimen shows a peak and dilation; TG1 dilates at least
 # 10 % less than unreinforced; outputs and plots exist and parse. Bad input (sigma_n <= 0, a
@@ -54,10 +55,10 @@ check "tau from the upper and lower halves agree within 5 %" awk -F, \
 check "unreinforced: a peak (10 % above the residual) and dilation" awk -F, \
   '$1 == "unreinforced_6.7kPa" { ok = ($4 > 1.1 * $6 && $7 > 0.005) } END { exit !ok }' "$out/summary.csv"
 # The grid restrains dilation (the seed: TG1 the lowest dilation): a whole-specimen measure,
-# 30-44 % below unreinforced in every realisation we ran. The issue's "TG1 peak tau/sigma_n
-# above unreinforced" is NOT asserted: the quick tier does not reproduce it (two seeds: TG1 alpha
-# 0.86 and 0.97, peaks scattering between seeds; single peaks can be jams at the clamped grid edge;
-# README, "Against the seed"); the figures are printed for the log.
+# 30-49 % below unreinforced in every realisation we ran (seed 1 since 2026-12-18: 2.33 against
+# 4.58 %). The issue's "TG1 peak tau/sigma_n above unreinforced" is NOT asserted: this model does
+# not reproduce it (seed 1: TG1 1.37 against 1.99; the default tier's grids are all below
+# unreinforced too; README, "Against the seed"); the figures are printed for the log.
 awk -F, '$1 ~ /_6.7kPa$/ { printf "  %s: peak tau/sigma_n %.3f, max dilation %.2f %%\n", $1, $4, 100 * $7 }' "$out/summary.csv"
 check "TG1 max dilation at least 10 % below the unreinforced one" awk -F, \
   '$1 == "unreinforced_6.7kPa" { u = $7 } $1 == "TG1_6.7kPa" { t = $7 } END { exit !(u > 0 && t > 0 && t < 0.9 * u) }' "$out/summary.csv"
