@@ -179,9 +179,11 @@ namespace interlock::dem
                                                          const std::string &used_parameters, std::ostream &log);
 
   /**
-   * The sheet of @p geometry in the shear box of @p parameters: in the shear plane, its junction
-   * spheres inside the box, spheres within the clamp width of the sides flagged for clamping.
-   * Throws naming `Direct shear/Box size` and geogrid @p name when it does not fit.
+   * The sheet of @p geometry in the shear box of @p parameters, in the shear plane. With
+   * clamp_geogrid (`Geogrid clamp = box sides`): built a pitch beyond the box and cut to the
+   * ribs that reach inside (clamp_outside()), the spheres outside the box flagged for clamping.
+   * Without: the junction spheres inside the box, nothing flagged. Throws naming `Direct
+   * shear/Box size` and geogrid @p name when the box holds no complete rib.
    */
   GeogridSheet geogrid_sheet_in_box(const GeogridGeometry &geometry, const DirectShearParameters &parameters,
                                     const std::string &name);

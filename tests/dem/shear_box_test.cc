@@ -1,8 +1,11 @@
 // The direct shear box's walls: geometry of the two halves and the platen, the upper half
-// moving as one (the platen with it), and the shear force read from the upper half.
+// moving as one (the platen with it), the shear force read from the upper half, and the
+// geogrid sheet in the box (clamped outside it, or free inside).
 
 #include "test_helpers.h"
 
+#include <dem/direct_shear.h>
+#include <dem/geogrid.h>
 #include <dem/shear_box.h>
 
 #include <deal.II/base/exceptions.h>
@@ -86,4 +89,43 @@ TEST(ShearBox, UpperHalfMovesAndCarriesTheShearForce)
               box.upper_half_force_x(sim), kn * overlap);
   EXPECT_LT(rel(-box.upper_half_force_x(sim), kn * overlap), 1e-9);
   EXPECT_EQ(box.lower_half_force_x(sim), 0.);
+}
+
+// The geogrid in the quick tier's 150 × 150 × 100 mm box, for each preset. Geogrid clamp = box
+// sides: the clamp flags mark exactly the spheres outside the box's plan, every side has some,
+// and every sphere lies in the shear plane. none: every junction lies inside the box by its
+// radius (rib spheres between them), nothing is flagged.
+TEST(ShearBox, GeogridClampedOutsideOrFreeInside)
+{
+  DirectShearParameters p;
+  p.box.length = p.box.width = 0.15;
+  p.box.height               = 0.1;
+  for (const char *name : {"BG1", "BG2", "TG1"})
+  {
+    SCOPED_TRACE(name);
+    const GeogridGeometry g = geogrid_preset(name);
+    p.clamp_geogrid         = true;
+    const GeogridSheet clamped = geogrid_sheet_in_box(g, p, name);
+    int                side[4] = {0, 0, 0, 0};
+    for (std::size_t i = 0; i < clamped.n_spheres(); ++i)
+    {
+      const Vec3 &c       = clamped.centre[i];
+      const bool  outside = c.x < 0. || c.x > 0.15 || c.y < 0. || c.y > 0.15;
+      EXPECT_EQ(clamped.on_edge[i] == 1, outside) << "sphere " << i;
+      EXPECT_EQ(c.z, p.box.shear_plane_z());
+      side[0] += c.x < 0., side[1] += c.x > 0.15, side[2] += c.y < 0., side[3] += c.y > 0.15;
+    }
+    for (const int n : side)
+      EXPECT_GT(n, 0) << "the clamp holds every side";
+
+    p.clamp_geogrid         = false;
+    const GeogridSheet free = geogrid_sheet_in_box(g, p, name);
+    const double       rj   = 0.5 * g.junction_sphere_diameter();
+    for (std::size_t i = 0; i < free.n_spheres(); ++i)
+    {
+      const Vec3 &c = free.centre[i];
+      EXPECT_EQ(free.on_edge[i], 0);
+      EXPECT_GE(std::min({c.x, 0.15 - c.x, c.y, 0.15 - c.y}), rj - 1e-12) << "sphere " << i;
+    }
+  }
 }
