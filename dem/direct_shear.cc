@@ -363,32 +363,14 @@ namespace interlock::dem
       out.sim = std::make_unique<Simulation>(shear_contact_model(prm.contact, sp), settings);
       Simulation &sim = *out.sim;
 
-      double r_geo = 0.;
-      for (const double r : sheet.radius)
-        r_geo = std::max(r_geo, r);
-
-      const SphereSet                 &s = saved.spheres();
       const ClumpSet                  &c = saved.clumps();
       std::map<std::uint32_t, std::uint32_t> shape_of;
       std::uint64_t                    next_id = 0;
       for (std::size_t k = 0; k < c.size(); ++k)
       {
-        bool intersects = false;
-        for (std::uint32_t m = c.member_offset[k]; m < c.member_offset[k + 1] && !intersects; ++m)
-        {
-          const std::uint32_t i = c.member[m];
-          if (std::abs(s.position[i].z - g.shear_plane_z()) >= s.radius[i] + r_geo)
-            continue;
-          // Touching is not intersecting: a grain deposited onto the grid overlaps it by its
-          // contact's δ; setup() accepts up to settings.max_initial_overlap of the smaller radius.
-          for (std::size_t j = 0; j < sheet.n_spheres() && !intersects; ++j)
-          {
-            const double reach = s.radius[i] + sheet.radius[j] -
-                                 0.5 * settings.max_initial_overlap * std::min(s.radius[i], sheet.radius[j]);
-            intersects = norm_square(s.position[i] - sheet.centre[j]) < reach * reach;
-          }
-        }
-        if (intersects)
+        // Touching is not intersecting: a grain deposited onto the grid overlaps it by its
+        // contact's δ; setup() accepts up to settings.max_initial_overlap of the smaller radius.
+        if (clump_reaches_into(saved, k, sheet.centre, sheet.radius, 0.5 * settings.max_initial_overlap))
         {
           ++out.n_removed;
           continue;

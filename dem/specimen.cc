@@ -140,6 +140,24 @@ namespace interlock::dem
     return bodies.empty() ? 0. : 2. * touching.size() / bodies.size();
   }
 
+  bool clump_reaches_into(const Simulation &simulation, const std::size_t clump, const std::vector<Vec3> &centre,
+                          const std::vector<double> &radius, const double slack)
+  {
+    const ClumpSet  &c = simulation.clumps();
+    const SphereSet &s = simulation.spheres();
+    for (std::uint32_t m = c.member_offset[clump]; m < c.member_offset[clump + 1]; ++m)
+    {
+      const std::uint32_t i = c.member[m];
+      for (std::size_t j = 0; j < centre.size(); ++j)
+      {
+        const double reach = s.radius[i] + radius[j] - slack * std::min(s.radius[i], radius[j]);
+        if (norm_square(s.position[i] - centre[j]) < reach * reach)
+          return true;
+      }
+    }
+    return false;
+  }
+
   std::string SpecimenReport::summary() const
   {
     std::ostringstream out;
@@ -305,18 +323,8 @@ namespace interlock::dem
       std::vector<std::size_t> keep;
       for (std::size_t k = 0; k < a.clumps().size(); ++k)
       {
-        bool hits = false;
-        for (std::uint32_t m = a.clumps().member_offset[k]; m < a.clumps().member_offset[k + 1] && !hits; ++m)
-        {
-          const std::uint32_t i = a.clumps().member[m];
-          for (std::size_t o = 0; o < p.obstacle_centre.size() && !hits; ++o)
-          {
-            const double reach = a.spheres().radius[i] + p.obstacle_radius[o];
-            hits = norm_square(a.spheres().position[i] - p.obstacle_centre[o]) < reach * reach;
-          }
-        }
         // (setup() may have reordered the clumps: the diameter is the body's own.)
-        if (hits)
+        if (clump_reaches_into(a, k, p.obstacle_centre, p.obstacle_radius))
           upper.push_back(a.clump_bodies()[a.clumps().shape[k]].equivalent_diameter());
         else
         {

@@ -85,6 +85,14 @@ namespace interlock::dem
   /** Porosity of the grains below the top wall (walls()[5] of box_walls()) in the box. */
   double platen_porosity(const Simulation &simulation, const Vec3 &box_lo, const Vec3 &box_hi);
 
+  /**
+   * Whether a member sphere of clump @p clump of @p simulation reaches into one of the spheres
+   * (@p centre, @p radius): centres closer than the sum of the radii less @p slack × the
+   * smaller radius (slack 0: any overlap; a small slack lets touching contacts pass).
+   */
+  bool clump_reaches_into(const Simulation &simulation, std::size_t clump, const std::vector<Vec3> &centre,
+                          const std::vector<double> &radius, double slack = 0.);
+
   /** Grain–grain (body–body) contacts per grain, counting each touching pair of bodies once; fixed spheres are no grains. */
   double body_coordination_number(const Simulation &simulation);
 
