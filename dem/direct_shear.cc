@@ -122,6 +122,14 @@ namespace interlock::dem
                       "and its parts beyond the box's four sides are clamped to the lower half, as the lab "
                       "clamps the grid outside the specimen (the grid does not touch the box walls). none: "
                       "it lies free inside the box and touches the walls.");
+    prm.declare_entry("Specimen preparation", "two layers", Patterns::Selection("two layers|one deposit"),
+                      "How a specimen is prepared when no Specimen file is given. two layers: as the lab "
+                      "fills the box, the lower half's grains are deposited, struck off and tamped level "
+                      "with the underside of the thickest configured geogrid (the shear plane less its "
+                      "largest junction radius), the geogrid (if any) is laid on them, and the upper half's "
+                      "grains are deposited onto and through it: every configuration, the unreinforced "
+                      "control included, is prepared the same way. one deposit: unreinforced specimens are "
+                      "deposited in one go (reinforced ones still in two layers).");
     prm.declare_entry("Geogrid mass scaling", "1", Patterns::Double(1.),
                       "Factor S on the geogrid's density for a longer critical time step (light rib "
                       "spheres on stiff bonds set it); the geogrid keeps its true weight (gravity x 1/S). "
@@ -178,6 +186,7 @@ namespace interlock::dem
     servo_integral_time    = prm.get_double("Servo integral time");
     gap                    = 1e-3 * prm.get_double("Gap");
     clamp_geogrid          = prm.get("Geogrid clamp") == "box sides";
+    two_layers             = prm.get("Specimen preparation") == "two layers";
     geogrid_mass_scaling   = prm.get_double("Geogrid mass scaling");
     geogrid_normal_stiffness     = prm.get_double("Geogrid normal stiffness");
     geogrid_tangential_stiffness = prm.get_double("Geogrid tangential stiffness");
@@ -860,7 +869,8 @@ namespace interlock::dem
 
   std::string prepare_shear_specimen(const DirectShearScenarioParameters &prm, const std::string &config,
                                      const std::string &directory, const std::string &input_directory,
-                                     const std::string &used_parameters, std::ostream &log)
+                                     const std::string &used_parameters, std::ostream &log,
+                                     std::shared_ptr<const LowerLayer> *lower_layer)
   {
     SpecimenScenarioParameters sp;
     sp.simulation                  = prm.simulation;
@@ -876,9 +886,26 @@ namespace interlock::dem
       choice.preset                 = config;
       sheet                         = geogrid_sheet_in_box(choice.geometry(), prm.shear, config);
     }
+    // Every specimen of a study gets the same level: the underside of the thickest grid.
+    double r_max = 0.;
+    for (const std::string &c : prm.shear.configurations)
+      if (c != "none")
+      {
+        GeogridInputParameters choice = prm.geogrid;
+        choice.preset                 = c;
+        r_max = std::max(r_max, 0.5 * choice.geometry().junction_sphere_diameter());
+      }
+    if (config != "none" || prm.shear.two_layers)
+      sp.specimen.layer_height = 0.5 * g.height - r_max;
     log << "direct shear: preparing the " << configuration_name(config) << " specimen in the shear box's footprint"
-        << (config == "none" ? "" : ", the geogrid in place") << '\n';
-    run_specimen_scenario(sp, input_directory, used_parameters, log, sheet.centre, sheet.radius);
+        << (sp.specimen.layer_height > 0. ? ", in two layers levelled " + fmt(1e3 * r_max, "%.2f") +
+                                              " mm below the shear plane"
+                                          : "")
+        << (config == "none" ? "" : ", the geogrid laid between them") << '\n';
+    const SpecimenReport report = run_specimen_scenario(sp, input_directory, used_parameters, log, sheet.centre,
+                                                        sheet.radius, lower_layer ? *lower_layer : nullptr);
+    if (lower_layer)
+      *lower_layer = report.lower_layer;
     return (fs::path(directory) / "specimen.h5").string();
   }
 
@@ -907,7 +934,9 @@ namespace interlock::dem
       // grains, then the geogrid on them, then the upper half's grains onto and through it;
       // each serves every normal stress. Or the given file for all (grains crossing a geogrid
       // are then left out).
+      // In two layers, every specimen is built on the same levelled lower layer.
       std::map<std::string, std::string> specimen_of;
+      std::shared_ptr<const LowerLayer>  lower_layer;
       for (const std::string &config : prm.shear.configurations)
       {
         if (!specimen.empty())
@@ -916,7 +945,7 @@ namespace interlock::dem
           continue;
         }
         specimen_of[config] = prepare_shear_specimen(prm, config, (fs::path(dir) / ("specimen_" + configuration_name(config))).string(),
-                                                     input_directory, used_parameters, log);
+                                                     input_directory, used_parameters, log, &lower_layer);
       }
 
       std::vector<ShearTestResult> all;

@@ -38,6 +38,7 @@ namespace interlock::dem
     double servo_integral_time = 0.002; ///< s, the servo's integral term (0: proportional, PFC)
     double gap               = 0.;     ///< m between the halves; 0: 1.25 × the largest junction radius
     bool   clamp_geogrid     = true;   ///< the grid reaches beyond the box's sides and is clamped there
+    bool   two_layers        = true;   ///< unreinforced specimens too are prepared in two layers (`Specimen preparation`)
     double geogrid_mass_scaling = 1.;  ///< S: geogrid density × S (time step), weight kept (1/S)
     double geogrid_normal_stiffness = 1e6, geogrid_tangential_stiffness = 5e5; ///< N/m, grain–geogrid
     double geogrid_friction  = 0.5;
@@ -160,11 +161,14 @@ namespace interlock::dem
    * Prepare the specimen of @p configuration ("none" or a geogrid, placed at the shear plane
    * while the grains are deposited) in the shear box's footprint, with subsection Specimen of
    * @p parameters, into @p directory (the specimen scenario's files). Returns the path of
-   * its specimen.h5.
+   * its specimen.h5. In two layers (`Specimen preparation`), @p lower_layer, if given, passes
+   * the levelled lower layer on: used if set, set to the one prepared if not, so that a
+   * study's specimens share it.
    */
   std::string prepare_shear_specimen(const DirectShearScenarioParameters &parameters, const std::string &configuration,
                                      const std::string &directory, const std::string &input_directory,
-                                     const std::string &used_parameters, std::ostream &log);
+                                     const std::string &used_parameters, std::ostream &log,
+                                     std::shared_ptr<const LowerLayer> *lower_layer = nullptr);
 
   /**
    * The direct shear scenario: one specimen (Direct shear/Specimen file, or prepared from

@@ -140,21 +140,30 @@ namespace interlock::dem
     return bodies.empty() ? 0. : 2. * touching.size() / bodies.size();
   }
 
+  namespace
+  {
+    /** Whether the sphere (@p x, @p r) reaches into one of (@p centre, @p radius): see clump_reaches_into(). */
+    bool sphere_reaches_into(const Vec3 &x, const double r, const std::vector<Vec3> &centre,
+                             const std::vector<double> &radius, const double slack)
+    {
+      for (std::size_t j = 0; j < centre.size(); ++j)
+      {
+        const double reach = r + radius[j] - slack * std::min(r, radius[j]);
+        if (norm_square(x - centre[j]) < reach * reach)
+          return true;
+      }
+      return false;
+    }
+  } // namespace
+
   bool clump_reaches_into(const Simulation &simulation, const std::size_t clump, const std::vector<Vec3> &centre,
                           const std::vector<double> &radius, const double slack)
   {
     const ClumpSet  &c = simulation.clumps();
     const SphereSet &s = simulation.spheres();
     for (std::uint32_t m = c.member_offset[clump]; m < c.member_offset[clump + 1]; ++m)
-    {
-      const std::uint32_t i = c.member[m];
-      for (std::size_t j = 0; j < centre.size(); ++j)
-      {
-        const double reach = s.radius[i] + radius[j] - slack * std::min(s.radius[i], radius[j]);
-        if (norm_square(s.position[i] - centre[j]) < reach * reach)
-          return true;
-      }
-    }
+      if (sphere_reaches_into(s.position[c.member[m]], s.radius[c.member[m]], centre, radius, slack))
+        return true;
     return false;
   }
 
@@ -168,8 +177,10 @@ namespace interlock::dem
         << "platen stress " << fmt(1e-3 * platen_stress, "%.2f") << " kPa; simulated " << fmt(deposition_time)
         << " s deposition, " << fmt(compaction_time) << " s compaction, " << fmt(total_time) << " s in all\n";
     if (layered)
-      out << "obstacles placed on the layer below them; " << n_moved_up
-          << " of its grains reached into them and were deposited above\n";
+      out << "in two layers: the lower one levelled at " << fmt(1e3 * layer_top, "%.1f") << " mm (tamped to "
+          << fmt(1e3 * tamped_to, "%.1f") << " mm at " << fmt(1e-3 * tamping_stress, "%.1f") << " kPa), " << n_lower
+          << " grains; " << n_struck_off << " struck off above the level and " << n_moved_up
+          << " reaching above it or into obstacles after tamping were deposited with the upper layer\n";
     return out.str();
   }
 
@@ -206,15 +217,21 @@ namespace interlock::dem
     const double d_max  = p.diameters[order.front()];
     const double margin = 2. * max_bound * d_max;
 
-    // With obstacles (a geogrid at a plane), the lab's sequence: the grains of the layer below
-    // the plane (the same grading: every grain goes below while the layer holds less than its
-    // share of the mass so far) are deposited first; the obstacles are placed on that layer;
-    // the rest are generated above them and deposited onto and through them.
-    const bool  layered = !p.obstacle_centre.empty();
-    double      z_plane = 0.;
-    for (const Vec3 &c : p.obstacle_centre)
-      z_plane += c.z / static_cast<double>(p.obstacle_centre.size());
-    const double lower_share = layered ? std::clamp((z_plane - p.box_lo.z) / size.z, 0., 1.) : 1.;
+    // Two layers: see SpecimenParameters::layer_top.
+    const bool layered = p.layer_top.has_value() || !p.obstacle_centre.empty();
+    double     z_level = p.box_hi.z;
+    if (p.layer_top)
+      z_level = *p.layer_top;
+    else
+      for (std::size_t k = 0; k < p.obstacle_centre.size(); ++k)
+        z_level = std::min(z_level, p.obstacle_centre[k].z - p.obstacle_radius[k]);
+    AssertThrow(!layered || (z_level > p.box_lo.z && z_level < p.box_hi.z),
+                ExcMessage("Specimen: the lower layer's top (" + fmt(1e3 * z_level) + " mm) must lie inside the box (" +
+                           fmt(1e3 * p.box_lo.z) + " to " + fmt(1e3 * p.box_hi.z) + " mm)."));
+    AssertThrow(p.layer_overfill >= 0., ExcMessage("Specimen: the layer overfill must be >= 0, got " +
+                                                   fmt(p.layer_overfill) + "."));
+    const double lower_share =
+      layered ? std::clamp((z_level - p.box_lo.z) / size.z * (1. + p.layer_overfill), 0., 1.) : 1.;
     std::vector<double> lower, upper; // grain diameters (m), largest first
     {
       double all = 0., below = 0.;
@@ -300,67 +317,201 @@ namespace interlock::dem
     // At rest when E_kin < rest_criterion × (mass of the grains in the box) g d̄.
     const double d_mean = std::accumulate(p.diameters.begin(), p.diameters.end(), 0.) / p.diameters.size();
 
+    const double area   = size.x * size.y;
+    const auto   stress = [&]() { return std::abs(sim->walls()[5].force.z) / area; };
+    const std::uint64_t fine = std::max<std::uint64_t>(10, static_cast<std::uint64_t>(2e-4 / dt));
+    const auto diameter = [](const Simulation &s, const std::size_t k) {
+      // (setup() may have reordered the clumps: the diameter is the body's own.)
+      return s.clump_bodies()[s.clumps().shape[k]].equivalent_diameter();
+    };
+    const auto copy_clumps = [&](Simulation &to, const Simulation &from, const std::vector<std::size_t> &keep) {
+      for (const std::size_t k : keep)
+      {
+        const ClumpBody &body = from.clump_bodies()[from.clumps().shape[k]];
+        to.add_clump(to.add_clump_body(body), p.density, from.clumps().position[k], from.clumps().orientation[k], next_id);
+        next_id += body.member_offset.size();
+        mass += p.density * body.solid_volume;
+      }
+    };
+    const auto highest_point = [](const Simulation &s, const std::size_t k) {
+      double z = -1e300;
+      for (std::uint32_t m = s.clumps().member_offset[k]; m < s.clumps().member_offset[k + 1]; ++m)
+      {
+        const std::uint32_t i = s.clumps().member[m];
+        z = std::max(z, s.spheres().position[i].z + s.spheres().radius[i]);
+      }
+      return z;
+    };
+
     if (layered)
     {
-      // The lower layer in a region sized by its share of the generation height.
-      const double height_a = std::max(size.z, lower_share * gen_height + margin);
-      const Vec3   hi_a{p.box_hi.x, p.box_hi.y, p.box_lo.z + height_a};
-      sim = new_simulation(hi_a);
-      PlacementGrid grid_a(p.box_lo, hi_a, margin);
-      generate(*sim, lower, p.box_lo, hi_a, grid_a);
-      sim->setup();
-      e_rest = p.rest_criterion * mass * g * d_mean;
-      deposit(height_a, "deposition of the layer below the obstacles");
-      if (progress)
-        progress("specimen: " + std::to_string(lower.size()) + " grains below the obstacles deposited at t = " +
-                 fmt(sim->time()) + " s");
-
-      // The obstacles on that layer; grains reaching into them go to the upper layer.
-      const Simulation &a = *sim;
-      double z_top = z_plane;
-      for (std::size_t k = 0; k < p.obstacle_centre.size(); ++k)
-        z_top = std::max(z_top, p.obstacle_centre[k].z + p.obstacle_radius[k]);
-      std::vector<std::size_t> keep;
-      for (std::size_t k = 0; k < a.clumps().size(); ++k)
+      std::shared_ptr<const LowerLayer> layer = p.lower_layer;
+      const auto same = [](const Vec3 &a, const Vec3 &b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
+      if (layer)
       {
-        // (setup() may have reordered the clumps: the diameter is the body's own.)
-        if (clump_reaches_into(a, k, p.obstacle_centre, p.obstacle_radius))
-          upper.push_back(a.clump_bodies()[a.clumps().shape[k]].equivalent_diameter());
-        else
+        AssertThrow(layer->diameters == p.diameters && layer->layer_top == z_level && layer->seed == p.seed &&
+                      same(layer->box_lo, p.box_lo) && same(layer->box_hi, p.box_hi),
+                    ExcMessage("Specimen: the lower layer given was prepared for other grains, another level or "
+                               "another box; prepare it again."));
+      }
+      else
+      {
+        auto made = std::make_shared<LowerLayer>();
+        // The lower layer in a region sized by its share of the generation height.
+        const double height_a = std::max(size.z, lower_share * gen_height + margin);
+        const Vec3   hi_a{p.box_hi.x, p.box_hi.y, p.box_lo.z + height_a};
+        sim = new_simulation(hi_a);
+        PlacementGrid grid_a(p.box_lo, hi_a, margin);
+        generate(*sim, lower, p.box_lo, hi_a, grid_a);
+        sim->setup();
+        e_rest = p.rest_criterion * mass * g * d_mean;
+        deposit(height_a, "deposition of the lower layer");
+
+        // Strike off what lies above the level, then tamp the rest down to it with the top wall
+        // (at the deposition friction).
+        std::vector<std::size_t> keep;
+        for (std::size_t k = 0; k < sim->clumps().size(); ++k)
+          if (sim->clumps().position[k].z <= z_level)
+            keep.push_back(k);
+          else
+            upper.push_back(diameter(*sim, k));
+        made->n_struck_off = lower.size() - keep.size();
+        if (progress)
+          progress("specimen: lower layer of " + std::to_string(lower.size()) + " grains deposited at t = " +
+                   fmt(sim->time()) + " s; " + std::to_string(made->n_struck_off) + " above the level at " +
+                   fmt(1e3 * (z_level - p.box_lo.z), "%.1f") + " mm struck off");
         {
-          keep.push_back(k);
-          for (std::uint32_t m = a.clumps().member_offset[k]; m < a.clumps().member_offset[k + 1]; ++m)
+          auto t  = new_simulation(hi_a);
+          next_id = 0;
+          mass    = 0.;
+          copy_clumps(*t, *sim, keep);
+          elapsed += sim->time();
+          sim = std::move(t);
+        }
+        sim->setup();
+        e_rest = p.rest_criterion * mass * g * d_mean;
+        Wall  &tamper = sim->walls()[5];
+        double z_top  = p.box_lo.z;
+        for (std::size_t k = 0; k < sim->clumps().size(); ++k)
+          z_top = std::max(z_top, highest_point(*sim, k));
+        if (z_top > z_level)
+        {
+          tamper.translate({0., 0., z_top + 1e-3 * d_mean - tamper.vertex(0).z});
+          sim->rebuild_now();
+          tamper.velocity = {0., 0., -p.platen_speed};
+          while (tamper.vertex(0).z > z_level && stress() < p.max_platen_stress)
           {
-            const std::uint32_t i = a.clumps().member[m];
-            z_top = std::max(z_top, a.spheres().position[i].z + a.spheres().radius[i]);
+            sim->run_steps(fine);
+            check_time("tamping of the lower layer");
+          }
+          tamper.velocity      = {};
+          made->tamping_stress = stress();
+          made->tamped_to      = tamper.vertex(0).z;
+          if (progress && made->tamped_to > z_level)
+            progress("specimen: warning: the tamper stopped " + fmt(1e3 * (made->tamped_to - z_level), "%.2f") +
+                     " mm above the level at Specimen/Maximum platen stress: the lower layer holds more grains than "
+                     "fit below it at this density, and those still above it leave holes in its surface. Lower "
+                     "Specimen/Layer overfill (or raise Specimen/Estimated porosity, if it sized the grains).");
+          // Lift it off and let the layer rebound and settle.
+          tamper.translate({0., 0., hi_a.z - tamper.vertex(0).z});
+          const double t1 = sim->time();
+          while (sim->time() - t1 < 0.01 || kinetic_energy(*sim) > e_rest)
+          {
+            sim->run_steps(block);
+            check_time("settling of the tamped lower layer");
           }
         }
-      }
-      report.layered    = true;
-      report.n_moved_up = lower.size() - keep.size();
-      std::stable_sort(upper.begin(), upper.end(), std::greater<>());
+        else
+          made->tamped_to = z_top;
 
-      const double height_b = z_top - p.box_lo.z + (1. - lower_share) * gen_height + margin;
+        // Grains still reaching above the level go to the upper layer (within the tamper's
+        // overshoot and the layer's elastic rebound: a geogrid on it moves up what it overlaps).
+        const double tolerance = 0.1 * d_mean;
+        for (std::size_t k = 0; k < sim->clumps().size(); ++k)
+          if (highest_point(*sim, k) > z_level + tolerance)
+            made->upper.push_back(diameter(*sim, k));
+          else
+          {
+            made->body.push_back(sim->clump_bodies()[sim->clumps().shape[k]]);
+            made->position.push_back(sim->clumps().position[k]);
+            made->orientation.push_back(sim->clumps().orientation[k]);
+          }
+        made->upper.insert(made->upper.end(), upper.begin(), upper.end());
+        made->rng            = rng;
+        made->simulated_time = elapsed + sim->time();
+        made->diameters      = p.diameters;
+        made->layer_top      = z_level;
+        made->seed           = p.seed;
+        made->box_lo         = p.box_lo;
+        made->box_hi         = p.box_hi;
+        layer                = std::move(made);
+      }
+      rng     = layer->rng;
+      upper   = layer->upper;
+      elapsed = layer->simulated_time;
+      report.layered        = true;
+      report.lower_layer    = layer;
+      report.layer_top      = z_level;
+      report.tamped_to      = layer->tamped_to;
+      report.tamping_stress = layer->tamping_stress;
+      report.n_struck_off   = layer->n_struck_off;
+
+      // The obstacles on it; grains reaching into one go to the upper layer.
+      double z_top = z_level;
+      for (std::size_t k = 0; k < p.obstacle_centre.size(); ++k)
+        z_top = std::max(z_top, p.obstacle_centre[k].z + p.obstacle_radius[k]);
+      next_id = 0;
+      mass    = 0.;
+      std::vector<std::size_t> kept;
+      for (std::size_t k = 0; k < layer->body.size(); ++k)
+      {
+        const ClumpBody &body  = layer->body[k];
+        bool             reach = false;
+        double           top   = -1e300;
+        for (std::size_t m = 0; m < body.member_offset.size(); ++m)
+        {
+          const Vec3 x = layer->position[k] + rotate(layer->orientation[k], body.member_offset[m]);
+          top   = std::max(top, x.z + body.member_radius[m]);
+          reach = reach || sphere_reaches_into(x, body.member_radius[m], p.obstacle_centre, p.obstacle_radius, 0.);
+        }
+        if (reach)
+          upper.push_back(body.equivalent_diameter());
+        else
+          kept.push_back(k), z_top = std::max(z_top, top);
+      }
+      report.n_lower    = kept.size();
+      report.n_moved_up = lower.size() - report.n_struck_off - kept.size();
+      std::stable_sort(upper.begin(), upper.end(), std::greater<>());
+      double upper_share = 0., all = 0.;
+      for (const double d : upper)
+        upper_share += d * d * d;
+      for (const double d : p.diameters)
+        all += d * d * d;
+      upper_share /= all;
+
+      const double height_b = z_top - p.box_lo.z + upper_share * gen_height + margin;
       const Vec3   lo_b{p.box_lo.x, p.box_lo.y, z_top};
       const Vec3   hi_b{p.box_hi.x, p.box_hi.y, p.box_lo.z + std::max(size.z, height_b)};
       auto         b = new_simulation(hi_b);
       PlacementGrid grid_b(lo_b, hi_b, margin);
-      next_id = 0;
       add_obstacles(*b, grid_b);
-      mass = 0.;
-      for (const std::size_t k : keep)
+      for (const std::size_t k : kept)
       {
-        const ClumpBody &body = a.clump_bodies()[a.clumps().shape[k]];
-        b->add_clump(b->add_clump_body(body), p.density, a.clumps().position[k], a.clumps().orientation[k], next_id);
+        const ClumpBody &body = layer->body[k];
+        b->add_clump(b->add_clump_body(body), p.density, layer->position[k], layer->orientation[k], next_id);
         next_id += body.member_offset.size();
         mass += p.density * body.solid_volume;
       }
       generate(*b, upper, lo_b, hi_b, grid_b);
-      elapsed = sim->time();
-      sim     = std::move(b);
+      sim = std::move(b);
       if (progress)
-        progress("specimen: obstacles placed on it, " + std::to_string(report.n_moved_up) + " grains reaching into " +
-                 "them moved up; " + std::to_string(upper.size()) + " grains generated above");
+        progress("specimen: lower layer " + std::string(p.lower_layer ? "reused: " : "") + "tamped to " +
+                 fmt(1e3 * (report.tamped_to - p.box_lo.z), "%.1f") + " mm at " +
+                 fmt(1e-3 * report.tamping_stress, "%.1f") + " kPa, " + std::to_string(report.n_lower) +
+                 " grains kept, " + std::to_string(report.n_moved_up) + " more reaching above the level" +
+                 (p.obstacle_centre.empty() ? "" : " or into the obstacles") + " moved up; " +
+                 (p.obstacle_centre.empty() ? "" : "obstacles placed; ") + std::to_string(upper.size()) +
+                 " grains generated above");
     }
     else
     {
@@ -383,8 +534,6 @@ namespace interlock::dem
 
     // (3) Lower the platen until the target porosity (or first contact).
     Wall        &platen = sim->walls()[5];
-    const double area   = size.x * size.y;
-    auto         stress = [&]() { return std::abs(sim->walls()[5].force.z) / area; };
     const double contact_stress = 0.01 * mass * g / area; // 1 % of the grains' weight
     // Jump the platen down to just above the highest grain: no need to simulate the descent.
     double z_top = p.box_lo.z;
@@ -394,7 +543,6 @@ namespace interlock::dem
     sim->rebuild_now();
     platen.velocity = {0., 0., -p.platen_speed};
     const double t0 = sim->time();
-    const std::uint64_t fine = std::max<std::uint64_t>(10, static_cast<std::uint64_t>(2e-4 / dt));
     for (;;)
     {
       sim->run_steps(fine);

@@ -7,11 +7,35 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
 namespace interlock::dem
 {
+  /**
+   * The levelled lower layer of a two-layer preparation (SpecimenParameters::layer_top), kept so
+   * that specimens of the same grains that differ only in what is placed on it (a study's
+   * geogrids and its unreinforced control) share it exactly, and it is prepared once.
+   */
+  struct LowerLayer
+  {
+    std::vector<ClumpBody>  body;          ///< grains kept, at rest after tamping
+    std::vector<Vec3>       position;
+    std::vector<Quaternion> orientation;
+    std::vector<double>     upper;         ///< diameters (m) of the grains left for the upper layer
+    std::mt19937_64         rng;           ///< the generator after the lower layer
+    double                  simulated_time = 0.; ///< s
+    std::size_t             n_struck_off = 0;
+    double                  tamped_to = 0., tamping_stress = 0.;
+    /** What it was prepared for: prepare_specimen() refuses it for other grains. */
+    std::vector<double> diameters;
+    double              layer_top = 0.;
+    std::uint32_t       seed = 0;
+    Vec3                box_lo, box_hi;
+  };
+
   /**
    * What a specimen is made of and how it is prepared (SI units). See prepare_specimen().
    */
@@ -31,13 +55,24 @@ namespace interlock::dem
     double max_time = 10.;           ///< s of simulated time for the whole preparation
     std::uint32_t seed = 1;          ///< positions, orientations and shape choice
     /**
-     * Fixed spheres (m) placed on a layer of the grains, e.g. a geogrid at the shear plane, in
-     * the lab's sequence: the grains of the layer below the obstacles' mean height (their share
-     * of the mass by that height's fraction of the box, the same grading) are generated and
-     * deposited first; grains of that layer reaching into an obstacle move to the upper layer
-     * (SpecimenReport::n_moved_up); the obstacles are placed; the rest of the grains are
-     * generated above both and deposited onto and through them. They stay in the prepared
-     * specimen as fixed spheres of material 0 (global ids 0 … n − 1; the grains' ids follow).
+     * Prepare in two layers, the lower one levelled at this height (m, absolute), as the lab
+     * fills a shear box: the grains of the lower layer (the same grading; the level's share of
+     * the mass by its fraction of the box height, and layer_overfill more) are deposited; those
+     * whose centre lies above the level are struck off; the top wall tamps the rest down to the
+     * level (or until it carries max_platen_stress); grains still reaching above the level join
+     * the upper layer, which is generated above and deposited onto it. Unset: one deposit, or
+     * with obstacles the level is their lowest point.
+     */
+    std::optional<double> layer_top;
+    double layer_overfill = 0.1;     ///< the lower layer's extra mass, struck off and tamped away
+    /** A lower layer prepared earlier for the same grains, level and box (SpecimenReport::lower_layer): reused, not prepared again. */
+    std::shared_ptr<const LowerLayer> lower_layer;
+    /**
+     * Fixed spheres (m) placed on the levelled lower layer (layer_top), e.g. a geogrid at the
+     * shear plane; grains of that layer reaching into one move to the upper layer
+     * (SpecimenReport::n_moved_up), which is deposited onto and through them. They stay in the
+     * prepared specimen as fixed spheres of material 0 (global ids 0 … n − 1; the grains' ids
+     * follow).
      */
     std::vector<Vec3>   obstacle_centre;
     std::vector<double> obstacle_radius;
@@ -53,8 +88,14 @@ namespace interlock::dem
     double      height = 0.;             ///< m, floor to platen
     double      platen_stress = 0.;      ///< Pa, at the end
     double      deposition_time = 0., compaction_time = 0., total_time = 0.; ///< s simulated
-    bool        layered    = false;      ///< obstacles placed on a lower layer (SpecimenParameters::obstacle_centre)
-    std::size_t n_moved_up = 0;          ///< grains of the lower layer that reached into the obstacles
+    bool        layered    = false;      ///< prepared in two layers (SpecimenParameters::layer_top)
+    double      layer_top = 0.;          ///< m, the level of the lower layer's top (absolute z)
+    double      tamped_to = 0.;          ///< m, where the tamping wall stopped (the level, or above it when it carried max_platen_stress)
+    double      tamping_stress = 0.;     ///< Pa on the tamping wall when it stopped
+    std::size_t n_lower = 0;             ///< grains kept in the lower layer
+    std::size_t n_struck_off = 0;        ///< grains of the lower layer's deposit whose centre lay above the level
+    std::size_t n_moved_up = 0;          ///< further grains of it reaching above the level after tamping, or into an obstacle
+    std::shared_ptr<const LowerLayer> lower_layer; ///< the lower layer used, for SpecimenParameters::lower_layer of the next specimen
     std::string summary() const;         ///< a few lines for people
   };
 
@@ -66,9 +107,9 @@ namespace interlock::dem
    * rest; (3) the top platen is lowered at constant speed until the porosity measured from its
    * height reaches the target (or, with no target, until it carries the grains' contact);
    * (4) the friction of @p model is restored, the specimen settles under the held platen, and
-   * the platen follows it down until it carries the grains again (1 % of their weight). With
-   * obstacles, steps 1–2 run for the layer below them and again for the grains above
-   * (SpecimenParameters::obstacle_centre).
+   * the platen follows it down until it carries the grains again (1 % of their weight). In two
+   * layers (SpecimenParameters::layer_top, or obstacles), steps 1–2 run for the lower layer,
+   * which is struck off and tamped to its level, and again for the grains above.
    *
    * @p model is the final contact model (its sphere–sphere friction is replaced by the
    * deposition friction for steps 2–3); @p settings the time loop's. @p progress, if given,

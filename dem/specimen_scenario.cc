@@ -69,6 +69,15 @@ namespace interlock::dem
     prm.declare_entry("Maximum grains", "200000", Patterns::Double(1.),
                       "Refuse to generate more grains than this (raise the scalping size instead).");
     prm.declare_entry("Seed", "1", Patterns::Integer(0), "Random seed: sizes, positions, orientations.");
+    prm.declare_entry("Layer height", "0", Patterns::Double(0.),
+                      "Prepare in two layers, as the lab fills a shear box (m above the box floor; 0: one "
+                      "deposit): the lower layer's grains (the same grading, its share of the mass and Layer "
+                      "overfill more) are deposited, those above this height struck off, the rest tamped "
+                      "down to it by the top platen (up to Maximum platen stress); then the upper layer is "
+                      "deposited onto it. The direct shear scenario sets it itself.");
+    prm.declare_entry("Layer overfill", "0.1", Patterns::Double(0., 1.),
+                      "Extra mass of the lower layer (fraction) that striking off and tamping remove, so "
+                      "that its top is level with Layer height.");
     prm.leave_subsection();
   }
 
@@ -91,6 +100,8 @@ namespace interlock::dem
     max_time               = prm.get_double("Maximum time");
     max_grains             = prm.get_double("Maximum grains");
     seed                   = static_cast<unsigned int>(prm.get_integer("Seed"));
+    layer_height           = prm.get_double("Layer height");
+    layer_overfill         = prm.get_double("Layer overfill");
     prm.leave_subsection();
     AssertThrow(!templates.empty(), ExcMessage("Specimen/Templates is empty: give at least one template file, "
                                                "e.g. data/templates/basalt_typical_a_s08.csv."));
@@ -117,7 +128,8 @@ namespace interlock::dem
   SpecimenReport run_specimen_scenario(const SpecimenScenarioParameters &prm, const std::string &input_directory,
                                        const std::string &used_parameters, std::ostream &log,
                                        const std::vector<Vec3> &obstacle_centre,
-                                       const std::vector<double> &obstacle_radius)
+                                       const std::vector<double> &obstacle_radius,
+                                       std::shared_ptr<const LowerLayer> lower_layer)
   {
     const SpecimenInputParameters &in  = prm.specimen;
     const std::string             &dir = prm.simulation.output_directory;
@@ -178,8 +190,17 @@ namespace interlock::dem
       p.platen_speed        = in.platen_speed;
       p.max_time            = in.max_time;
       p.seed                = in.seed;
+      if (in.layer_height > 0.)
+      {
+        AssertThrow(in.layer_height < size.z,
+                    ExcMessage("Specimen/Layer height = " + fmt(in.layer_height) + " m must be below the box height " +
+                               fmt(size.z) + " m (or 0 for one deposit)."));
+        p.layer_top = in.box.lo.z + in.layer_height;
+      }
+      p.layer_overfill      = in.layer_overfill;
       p.obstacle_centre     = obstacle_centre;
       p.obstacle_radius     = obstacle_radius;
+      p.lower_layer         = std::move(lower_layer);
 
       SimulationSettings settings;
       settings.time_step        = prm.simulation.time_step;

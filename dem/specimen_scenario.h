@@ -30,6 +30,8 @@ namespace interlock::dem
     double                   platen_speed        = 0.05;
     double                   max_time            = 10.;
     double                   max_grains          = 2e5;
+    double                   layer_height        = 0.;  ///< m above the box floor: prepare in two layers (0: one)
+    double                   layer_overfill      = 0.1;
     unsigned int             seed                = 1;
 
     static void declare(dealii::ParameterHandler &prm);
@@ -55,12 +57,14 @@ namespace interlock::dem
    * walls.vtu, grading.csv (the generated specimen sieved at the input's sieves) and
    * summary.txt (the report; written last, so its presence marks a complete run). On failure
    * FAILED.txt says why. Relative file names are taken from @p input_directory. Fixed spheres
-   * already in the box (a geogrid) can be given: see SpecimenParameters::obstacle_centre.
+   * already in the box (a geogrid) can be given: see SpecimenParameters::obstacle_centre; and
+   * the lower layer of an earlier specimen of the same grains (SpecimenReport::lower_layer).
    */
   SpecimenReport run_specimen_scenario(const SpecimenScenarioParameters &parameters,
                                        const std::string &input_directory, const std::string &used_parameters,
                                        std::ostream &log, const std::vector<Vec3> &obstacle_centre = {},
-                                       const std::vector<double> &obstacle_radius = {});
+                                       const std::vector<double> &obstacle_radius = {},
+                                       std::shared_ptr<const LowerLayer> lower_layer = {});
 } // namespace interlock::dem
 
 #endif

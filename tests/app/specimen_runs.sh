@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The specimen scenario as CI runs it: a short preparation writes the saved state, the VTU
 # files, the generated grading and a summary with porosity and unit weight; bad input (a
-# missing template file, an impossible unit weight) fails with a message naming the entry,
+# missing template file, an impossible unit weight, a layer above the box) fails with a message naming the entry,
 # a non-zero exit, FAILED.txt and no summary.
 #   specimen_runs.sh INTERLOCK_EXECUTABLE REPOSITORY_ROOT
 set -u
@@ -41,5 +41,19 @@ prm=$(make_prm dense "/subsection Specimen/,/^end\$/ s|^end\$|  set Target dry u
 rc=$?
 check "impossible unit weight exits non-zero" test $rc -ne 0
 check "impossible unit weight names the entry" grep -q "Specimen/Target dry unit weight" "$work/dense.log"
+
+# In two layers: the summary says where the lower layer was levelled and tamped to.
+prm=$(make_prm layers "/subsection Specimen/,/^end\$/ s|^end\$|  set Layer height = 0.02\nend|")
+"$exe" "$prm" > "$work/layers.log" 2>&1
+rc=$?
+check "two-layer specimen exits 0" test $rc -eq 0
+check "two-layer summary reports the level" grep -q "in two layers: the lower one levelled at 20.0 mm" "$work/layers/summary.txt"
+
+prm=$(make_prm highlayer "/subsection Specimen/,/^end\$/ s|^end\$|  set Layer height = 0.05\nend|")
+"$exe" "$prm" > "$work/highlayer.log" 2>&1
+rc=$?
+check "layer above the box exits non-zero" test $rc -ne 0
+check "layer above the box names the entry" grep -q "Specimen/Layer height" "$work/highlayer.log"
+check "layer above the box leaves no summary" test ! -e "$work/highlayer/summary.txt"
 
 finish "app.specimen"

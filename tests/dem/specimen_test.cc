@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <numeric>
 #include <random>
 
 #include <unistd.h>
@@ -171,8 +172,9 @@ TEST(Specimen, CompactsToTargetAndSavedStateContinuesBitwise)
 // grains of 4–6 mm in a 30 × 30 × 45 mm box (as deposited ≈ 43 mm high) and a 4 × 4 net of
 // fixed 1.5 mm spheres at mid-height: the obstacles keep ids 0 … 15 and do not move; no grain ends
 // inside one (overlap below 1 % of its radius: the grains' weight presses ~1e-7 m); about half
-// of the grains (by the mass share of the plane, 1/2) lie below the net, and the lower layer
-// was deposited before the net existed, so none of its grains were shadowed by it.
+// of the grains (by the mass share of the level, the net's underside, about 1/2) lie below the
+// net, and the lower layer was deposited, struck off and tamped before the net existed, so none
+// of its grains were shadowed by it.
 TEST(Specimen, ObstaclesArePlacedOnTheLayerBelowThem)
 {
   SpecimenParameters p = small_box(240);
@@ -224,6 +226,113 @@ TEST(Specimen, ObstaclesArePlacedOnTheLayerBelowThem)
   ASSERT_EQ(made.size(), asked.size());
   for (std::size_t k = 0; k < made.size(); ++k)
     EXPECT_NEAR(made[k], asked[k], 1e-12 * asked[k]) << "grain " << k;
+}
+
+// The lower layer of a two-layer preparation is struck off and tamped level, as the lab fills
+// the lower half of a shear box flush with its top. 240 grains of 4–6 mm, 30 × 30 × 45 mm box,
+// level at mid-height. The tamper reaches the level; the lower layer's grains are those copied
+// first (the lowest ids): none reaches above the level by more than the tolerance of the
+// preparation (0.1 d̄: the tamper's overshoot and the soft layer's rebound when it is lifted,
+// measured 0.05 d̄ here at k = 5e4 N/m); the mass below the level is its share, 1/2. The
+// surface the lower grains form, sampled on a 15 × 15 grid, is printed (4-sphere grains: one
+// member touches the tamper, the others lie lower).
+TEST(Specimen, LowerLayerIsStruckOffAndTampedLevel)
+{
+  SpecimenParameters p = small_box(240);
+  p.generation_height  = 0.3;
+  p.box_hi.z           = 0.045;
+  const double level   = 0.0225;
+  p.layer_top          = level;
+  SpecimenReport report;
+  const auto     sim = prepare_specimen(p, grain_contacts(), grain_settings(), report);
+  std::printf("%s", report.summary().c_str());
+  EXPECT_TRUE(report.layered);
+  EXPECT_EQ(report.n_grains, 240u);
+  EXPECT_GT(report.n_struck_off, 0u);
+  EXPECT_NEAR(report.tamped_to, level, 1e-4) << "the tamper stalled above the level";
+
+  const ClumpSet  &c = sim->clumps();
+  const SphereSet &s = sim->spheres();
+  std::vector<std::size_t> by_id(c.size());
+  std::iota(by_id.begin(), by_id.end(), 0);
+  const auto first_id = [&](const std::size_t k) {
+    std::uint64_t id = ~std::uint64_t{0};
+    for (std::uint32_t m = c.member_offset[k]; m < c.member_offset[k + 1]; ++m)
+      id = std::min<std::uint64_t>(id, s.global_id[c.member[m]]);
+    return id;
+  };
+  std::sort(by_id.begin(), by_id.end(), [&](auto a, auto b) { return first_id(a) < first_id(b); });
+  ASSERT_GT(report.n_lower, 0u);
+  by_id.resize(report.n_lower);
+  const double d_mean = std::accumulate(p.diameters.begin(), p.diameters.end(), 0.) / p.diameters.size();
+
+  double top = 0., mass_below = 0., mass = 0.;
+  for (std::size_t k = 0; k < c.size(); ++k)
+    (c.position[k].z < level ? mass_below : mass) += c.mass[k];
+  mass += mass_below;
+  for (const std::size_t k : by_id)
+    for (std::uint32_t m = c.member_offset[k]; m < c.member_offset[k + 1]; ++m)
+      top = std::max(top, s.position[c.member[m]].z + s.radius[c.member[m]]);
+  std::printf("lower layer: %zu grains, highest point %.3f mm (level %.3f mm); %.3f of the mass below the level\n",
+              by_id.size(), 1e3 * top, 1e3 * level, mass_below / mass);
+  EXPECT_LT(top, level + 0.1 * d_mean);
+  EXPECT_NEAR(mass_below / mass, 0.5, 0.1);
+
+  // The surface of the lower layer: the highest point of its spheres above each sample point.
+  double sum = 0., sum2 = 0.;
+  int    n   = 0;
+  for (int i = 0; i < 15; ++i)
+    for (int j = 0; j < 15; ++j)
+    {
+      const double x = 0.003 + 0.024 * (i + 0.5) / 15., y = 0.003 + 0.024 * (j + 0.5) / 15.;
+      double       z = 0.;
+      for (const std::size_t k : by_id)
+        for (std::uint32_t m = c.member_offset[k]; m < c.member_offset[k + 1]; ++m)
+        {
+          const std::uint32_t q  = c.member[m];
+          const double        r2 = s.radius[q] * s.radius[q] - std::pow(s.position[q].x - x, 2) -
+                                   std::pow(s.position[q].y - y, 2);
+          if (r2 > 0.)
+            z = std::max(z, s.position[q].z + std::sqrt(r2));
+        }
+      sum += level - z, sum2 += std::pow(level - z, 2), ++n;
+    }
+  const double depth = sum / n, rms = std::sqrt(std::max(0., sum2 / n - depth * depth));
+  std::printf("surface below the level: mean %.3f d, rms %.3f d\n", depth / d_mean, rms / d_mean);
+}
+
+// A study's specimens share one lower layer (SpecimenReport::lower_layer): built on the layer
+// of an earlier preparation, the specimen is the one a fresh preparation gives, bit for bit;
+// a layer prepared for other grains is refused with a message.
+TEST(Specimen, ReusedLowerLayerGivesTheSameSpecimen)
+{
+  SpecimenParameters p = small_box(120);
+  p.layer_top          = 0.012;
+  SpecimenReport first, second;
+  const auto     a = prepare_specimen(p, grain_contacts(), grain_settings(), first);
+  ASSERT_TRUE(first.lower_layer);
+  SpecimenParameters q = p;
+  q.lower_layer        = first.lower_layer;
+  const auto b         = prepare_specimen(q, grain_contacts(), grain_settings(), second);
+  EXPECT_EQ(second.lower_layer, first.lower_layer);
+  EXPECT_EQ(second.n_lower, first.n_lower);
+  ASSERT_EQ(b->clumps().size(), a->clumps().size());
+  for (std::size_t k = 0; k < a->clumps().size(); ++k)
+    for (int d = 0; d < 3; ++d)
+      ASSERT_EQ(b->clumps().position[k][d], a->clumps().position[k][d]) << "grain " << k;
+
+  SpecimenParameters other = q;
+  other.diameters[0] *= 1.01;
+  try
+  {
+    SpecimenReport r;
+    prepare_specimen(other, grain_contacts(), grain_settings(), r);
+    FAIL() << "a lower layer of other grains was used";
+  }
+  catch (const std::exception &e)
+  {
+    EXPECT_NE(std::string(e.what()).find("prepared for other grains"), std::string::npos) << e.what();
+  }
 }
 
 // A target denser than the grains allow stops with a message that says so and what was reached.
