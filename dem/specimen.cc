@@ -248,6 +248,12 @@ namespace interlock::dem
 
     double        mass    = 0.;
     std::uint64_t next_id = 0;
+    // Add a grain of shape @p body at (@p x, @p q), counting its ids and mass.
+    const auto add_grain = [&](Simulation &s, const ClumpBody &body, const Vec3 &x, const Quaternion &q) {
+      s.add_clump(s.add_clump_body(body), p.density, x, q, next_id);
+      next_id += body.member_offset.size();
+      mass += p.density * body.solid_volume;
+    };
     // Generate grains of diameters @p grains in [lo, hi] without overlap with what `grid` holds.
     const auto generate = [&](Simulation &s, const std::vector<double> &grains, const Vec3 &lo, const Vec3 &hi,
                               PlacementGrid &grid) {
@@ -268,9 +274,7 @@ namespace interlock::dem
           if (hi.x - lo.x < 2. * R || hi.y - lo.y < 2. * R || !grid.fits(x, R))
             continue;
           grid.add(x, R);
-          s.add_clump(s.add_clump_body(shape), p.density, x, q, next_id);
-          next_id += shape.member_offset.size();
-          mass += p.density * shape.solid_volume;
+          add_grain(s, shape, x, q);
           placed = true;
         }
         AssertThrow(placed, ExcMessage("Specimen: grain " + std::to_string(n + 1) + " of " +
@@ -324,15 +328,6 @@ namespace interlock::dem
       // (setup() may have reordered the clumps: the diameter is the body's own.)
       return s.clump_bodies()[s.clumps().shape[k]].equivalent_diameter();
     };
-    const auto copy_clumps = [&](Simulation &to, const Simulation &from, const std::vector<std::size_t> &keep) {
-      for (const std::size_t k : keep)
-      {
-        const ClumpBody &body = from.clump_bodies()[from.clumps().shape[k]];
-        to.add_clump(to.add_clump_body(body), p.density, from.clumps().position[k], from.clumps().orientation[k], next_id);
-        next_id += body.member_offset.size();
-        mass += p.density * body.solid_volume;
-      }
-    };
     const auto highest_point = [](const Simulation &s, const std::size_t k) {
       double z = -1e300;
       for (std::uint32_t m = s.clumps().member_offset[k]; m < s.clumps().member_offset[k + 1]; ++m)
@@ -384,7 +379,9 @@ namespace interlock::dem
           auto t  = new_simulation(hi_a);
           next_id = 0;
           mass    = 0.;
-          copy_clumps(*t, *sim, keep);
+          for (const std::size_t k : keep)
+            add_grain(*t, sim->clump_bodies()[sim->clumps().shape[k]], sim->clumps().position[k],
+                      sim->clumps().orientation[k]);
           elapsed += sim->time();
           sim = std::move(t);
         }
@@ -496,12 +493,7 @@ namespace interlock::dem
       PlacementGrid grid_b(lo_b, hi_b, margin);
       add_obstacles(*b, grid_b);
       for (const std::size_t k : kept)
-      {
-        const ClumpBody &body = layer->body[k];
-        b->add_clump(b->add_clump_body(body), p.density, layer->position[k], layer->orientation[k], next_id);
-        next_id += body.member_offset.size();
-        mass += p.density * body.solid_volume;
-      }
+        add_grain(*b, layer->body[k], layer->position[k], layer->orientation[k]);
       generate(*b, upper, lo_b, hi_b, grid_b);
       sim = std::move(b);
       if (progress)

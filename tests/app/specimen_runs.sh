@@ -51,9 +51,6 @@ check "two-layer summary reports the level" grep -q "in two layers: the lower on
 
 prm=$(make_prm highlayer "/subsection Specimen/,/^end\$/ s|^end\$|  set Layer height = 0.05\nend|")
 "$exe" "$prm" > "$work/highlayer.log" 2>&1
-rc=$?
-check "layer above the box exits non-zero" test $rc -ne 0
-check "layer above the box names the entry" grep -q "Specimen/Layer height" "$work/highlayer.log"
-check "layer above the box leaves no summary" test ! -e "$work/highlayer/summary.txt"
+refused "layer above the box" $? "Specimen/Layer height" "$work/highlayer.log" "$work/highlayer/summary.txt"
 
 finish "app.specimen"
