@@ -1,4 +1,5 @@
 #include <dem/clump.h>
+
 #include <dem/format.h>
 
 #include <deal.II/base/exceptions.h>
@@ -6,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <utility>
@@ -193,6 +195,34 @@ namespace interlock::dem
     for (std::size_t k = 0; k < member_offset.size(); ++k)
       r = std::max(r, norm(member_offset[k]) + member_radius[k]);
     return r;
+  }
+
+  ClumpBody::TorqueCompliance ClumpBody::torque_compliance(const Vec3 &moments) const
+  {
+    // Axes by compliance, most compliant (least inertia) first.
+    std::array<int, 3> axis = {0, 1, 2};
+    std::sort(axis.begin(), axis.end(), [&](const int a, const int b) { return moments[a] < moments[b]; });
+    // |q|² <= (|p| + s)², q_a² <= (d_a(p) + s)²: s = 0 for a normal force (through p), s = r for
+    // a tangential one (anywhere on the surface).
+    const auto bound = [&](const Vec3 &p, const double s) {
+      double left = (norm(p) + s) * (norm(p) + s);
+      double sum  = 0.;
+      for (const int a : axis)
+      {
+        const double d   = std::sqrt(std::max(0., norm_square(p) - p[a] * p[a])) + s;
+        const double q_a = std::min(d * d, left);
+        sum += q_a / moments[a];
+        left -= q_a;
+      }
+      return sum;
+    };
+    TorqueCompliance c;
+    for (std::size_t k = 0; k < member_offset.size(); ++k)
+    {
+      c.normal     = std::max(c.normal, bound(member_offset[k], 0.));
+      c.tangential = std::max(c.tangential, bound(member_offset[k], member_radius[k]));
+    }
+    return c;
   }
 
   double ClumpBody::equivalent_diameter() const { return std::cbrt(6. * solid_volume / M_PI); }

@@ -60,6 +60,23 @@ namespace interlock::dem
 
     /** Largest distance from the centroid to a member surface (m). */
     double bounding_radius() const;
+    /**
+     * Upper bounds of q·I⁻¹q (m²/(kg m²)), q = c × f̂ the torque of a unit force f̂ at a contact
+     * point c on a member's surface, for principal moments @p moments (kg m², in this body's
+     * frame): the body's rotational compliance to one contact, for the two kinds of contact
+     * force. A normal force acts along the member's surface normal, through its centre p, so
+     * q = p × f̂; a tangential force acts anywhere on the surface. For each member the component
+     * of q about principal axis a is bounded by the distance d_a from that axis (of p, or of the
+     * member's surface), and |q| by the distance from the centroid (|p|, or |p| + r); the
+     * largest Σ q_a²/I_a under both bounds fills the most compliant axes first. The tangential
+     * bound is never more than bounding_radius()²/I_min, and much less for elongated grains,
+     * whose members lie near their long (least-inertia) axis.
+     */
+    struct TorqueCompliance
+    {
+      double normal = 0., tangential = 0.;
+    };
+    TorqueCompliance torque_compliance(const Vec3 &moments) const;
     /** Diameter of the sphere of the solid volume (m). */
     double equivalent_diameter() const;
   };

@@ -183,31 +183,37 @@ namespace interlock::dem
         }
       }
     }
-    // Clumps: translation sqrt(M/k_n); rotation sqrt(I_min/(k ρ²)) with ρ the bounding radius
-    // about the centre of mass, since normal forces on members exert torques on the body.
+    // Clumps: translation sqrt(M/k), k the larger of k_n and k_t; rotation sqrt(1/(k q·I⁻¹q)),
+    // since contact forces on members exert torques q = c × f̂ on the body, the larger of the
+    // normal (k_n, through the member's centre) and tangential (k_t, on its surface) bounds of
+    // ClumpBody::torque_compliance — for one sphere, the sphere's sqrt(I/(k_t r²)) above. (The
+    // bound ρ²/I_min, ρ the bounding radius, would take the least inertia, about an elongated
+    // grain's long axis, with the lever arm along that axis, which exerts no torque about it.)
     for (std::size_t c = 0; c < clumps_.size(); ++c)
     {
       const std::uint32_t first = clumps_.member[clumps_.member_offset[c]];
       const unsigned int  mat   = spheres_.material[first];
-      double              k     = 0.;
+      double              kn = 0., kt = 0.;
       if (contacts_.kind == ContactLawKind::linear)
       {
-        k = std::max(contacts_.linear_wall[mat].normal_stiffness, contacts_.linear_wall[mat].tangential_stiffness);
+        kn = contacts_.linear_wall[mat].normal_stiffness;
+        kt = contacts_.linear_wall[mat].tangential_stiffness;
         for (unsigned int b = 0; b < contacts_.n_materials; ++b)
-          k = std::max({k, contacts_.linear_sphere[mat * contacts_.n_materials + b].normal_stiffness,
-                        contacts_.linear_sphere[mat * contacts_.n_materials + b].tangential_stiffness});
+        {
+          kn = std::max(kn, contacts_.linear_sphere[mat * contacts_.n_materials + b].normal_stiffness);
+          kt = std::max(kt, contacts_.linear_sphere[mat * contacts_.n_materials + b].tangential_stiffness);
+        }
       }
       double dt = std::numeric_limits<double>::max();
       std::string what;
       const ClumpBody &shape = shapes_[clumps_.shape[c]];
-      if (k > 0.)
+      if (kn > 0. || kt > 0.)
       {
-        const Vec3  &I   = clumps_.principal_inertia[c];
-        const double rho = shape.bounding_radius();
-        const double dt_n = std::sqrt(clumps_.mass[c] / k);
-        const double dt_r = std::sqrt(std::min({I.x, I.y, I.z}) / (k * rho * rho));
+        const auto   q    = shape.torque_compliance(clumps_.principal_inertia[c]);
+        const double dt_n = std::sqrt(clumps_.mass[c] / std::max(kn, kt));
+        const double dt_r = std::sqrt(1. / std::max(kn * q.normal, kt * q.tangential));
         dt   = std::min(dt_n, dt_r);
-        what = dt_n <= dt_r ? "sqrt(M/k)" : "sqrt(I_min/(k rho^2))";
+        what = dt_n <= dt_r ? "sqrt(M/k)" : "sqrt(1/(k q.I^-1.q))";
       }
       else if (contacts_.kind == ContactLawKind::hertz_mindlin)
       {

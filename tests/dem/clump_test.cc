@@ -220,6 +220,67 @@ TEST(Clump, IntermediateAxisInstability)
   }
 }
 
+// The rotational part of a clump's critical step, sqrt(1/(k q·I⁻¹q)): ClumpBody::torque_compliance
+// bounds q·I⁻¹q, q = c × f̂, over every contact point c on a member's surface, for a normal force
+// (f̂ the surface normal n, so q = p × n with p the member's centre) and for a tangential one (f̂
+// any unit vector normal to n). For a rod of three spheres (radius r, centres 0, ±s on its long
+// axis) the bounds are s²/I_⊥ (normal) and r²/I_min + ((s + r)² − r²)/I_⊥ (tangential) in
+// closed form. For the rod and an irregular clump each bound must lie above the largest value
+// sampled over 2e4 contact points per member (the tangential direction taken exactly: the
+// largest eigenvalue of the 2 × 2 form in the tangent plane), within 50 % of it, and the
+// tangential one below ρ²/I_min (ρ the bounding radius), the bound it replaces.
+TEST(Clump, TorqueComplianceBoundsEveryContact)
+{
+  const double r = 0.002, s = 0.004;
+  ClumpShape   rod;
+  rod.name    = "rod";
+  rod.centres = {{-s, 0., 0.}, {0., 0., 0.}, {s, 0., 0.}};
+  rod.radii   = {r, r, r};
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  for (const ClumpShape &t : {rod, asymmetric()})
+  {
+    const ClumpBody body  = make_clump_body(t);
+    const Vec3      I     = 2100. * body.principal_moments;
+    const auto      bound = body.torque_compliance(I);
+    const auto a = [&](const Vec3 &x, const Vec3 &y) { return x.x * y.x / I.x + x.y * y.y / I.y + x.z * y.z / I.z; };
+    double sampled_normal = 0., sampled_tangential = 0.;
+    for (std::size_t k = 0; k < body.member_offset.size(); ++k)
+      for (int m = 0; m < 20000; ++m)
+      {
+        Vec3 n{normal(rng), normal(rng), normal(rng)};
+        n *= 1. / norm(n);
+        const Vec3 p = body.member_offset[k], c = p + body.member_radius[k] * n;
+        const Vec3 qn = cross(p, n);
+        sampled_normal = std::max(sampled_normal, a(qn, qn));
+        // The tangent plane: t = cos φ t1 + sin φ t2, q = cos φ (c × t1) + sin φ (c × t2).
+        Vec3 t1 = cross(n, std::abs(n.x) < 0.9 ? Vec3{1., 0., 0.} : Vec3{0., 1., 0.});
+        t1 *= 1. / norm(t1);
+        const Vec3   t2 = cross(n, t1);
+        const Vec3   u = cross(c, t1), v = cross(c, t2);
+        const double m11 = a(u, u), m22 = a(v, v), m12 = a(u, v);
+        sampled_tangential = std::max(sampled_tangential,
+                                      0.5 * (m11 + m22) + std::sqrt(0.25 * (m11 - m22) * (m11 - m22) + m12 * m12));
+      }
+    const double old_bound = body.bounding_radius() * body.bounding_radius() / std::min({I.x, I.y, I.z});
+    std::printf("%s: torque compliance normal %.4e (sampled %.4e, ratio %.3f), tangential %.4e (sampled %.4e, "
+                "ratio %.3f), rho^2/I_min %.4e\n",
+                t.name.c_str(), bound.normal, sampled_normal, bound.normal / sampled_normal, bound.tangential,
+                sampled_tangential, bound.tangential / sampled_tangential, old_bound);
+    EXPECT_GE(bound.normal, sampled_normal);
+    EXPECT_LE(bound.normal, 1.5 * sampled_normal);
+    EXPECT_GE(bound.tangential, sampled_tangential);
+    EXPECT_LE(bound.tangential, 1.5 * sampled_tangential);
+    EXPECT_LE(bound.tangential, old_bound * (1. + 1e-12));
+    if (t.name == "rod")
+    {
+      EXPECT_NEAR(I.y, I.z, 1e-3 * I.y);
+      EXPECT_NEAR(bound.normal / (s * s / I.y), 1., 1e-3); // I.y vs I.z from the quadrature
+      EXPECT_NEAR(bound.tangential / (r * r / I.x + ((s + r) * (s + r) - r * r) / I.y), 1., 1e-3);
+    }
+  }
+}
+
 // A single-sphere clump whose shape carries the exact sphere properties moves like the free
 // sphere: an oblique impact with friction on a plane, same trajectory and spin to 1e-9.
 TEST(Clump, SingleSphereClumpMovesLikeASphere)
