@@ -656,7 +656,14 @@ namespace interlock::dem
     ShearSystem system = build_shear_system(prm, saved, specimen_file, test, 1e-30);
     Simulation &sim    = *system.sim;
     sim.setup();
-    const double dt = prm.simulation.time_step;
+    // The specimen was prepared at Simulation/Time step, so the grains allow it; a geogrid's
+    // bonds may need a shorter one (BG2's thin ribs): such a test runs at Time step safety × its
+    // critical step, and says so.
+    const double dt = std::min(prm.simulation.time_step, prm.simulation.time_step_safety * sim.critical_time_step());
+    if (dt < prm.simulation.time_step)
+      log << "direct shear " << test.label() << ": Simulation/Time step = " << fmt(prm.simulation.time_step)
+          << " s exceeds Time step safety x the critical step of this test (" << sim.critical_time_step_origin()
+          << "); it runs at " << fmt(dt) << " s\n";
     sim.set_time_step(dt);
     res.time_step        = dt;
     res.n_grains         = sim.clumps().size();

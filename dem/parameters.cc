@@ -45,7 +45,8 @@ namespace interlock::dem
     prm.declare_entry("End time", "1", Double(0.), "Simulated time to run (s).");
     prm.declare_entry("Time step", "1e-5", Double(0.),
                       "Time step (s). Must not exceed Time step safety x the critical step, which "
-                      "is printed at setup.");
+                      "is printed at setup (the direct shear scenario: a test whose geogrid bonds need a "
+                      "shorter step runs at Time step safety x their critical step, and prints it).");
     prm.declare_entry("Time step safety", "0.2", Double(0., 1.),
                       "Largest accepted fraction of the critical time step (sqrt(m/k) for linear "
                       "springs, the Rayleigh step for Hertz-Mindlin).");

@@ -64,6 +64,10 @@ namespace interlock::dem
     prm.declare_entry("Maximum platen stress", "50000", Patterns::Double(0.),
                       "Compaction gives up (target unreachable) beyond this platen stress (Pa).");
     prm.declare_entry("Platen speed", "0.05", Patterns::Double(0.), "Platen speed while compacting (m/s).");
+    prm.declare_entry("Rest criterion", "1e-6", Patterns::Double(1e-12, 1.),
+                      "The grains are at rest when their kinetic energy is below this x their weight x "
+                      "their mean diameter (M g d); the deposits, the tamped lower layer and the final "
+                      "settling wait for it. 1e-6 is an rms speed of ~0.5 mm/s for 13 mm grains.");
     prm.declare_entry("Maximum time", "10", Patterns::Double(0.),
                       "Simulated time allowed for the whole preparation (s).");
     prm.declare_entry("Maximum grains", "200000", Patterns::Double(1.),
@@ -98,6 +102,7 @@ namespace interlock::dem
     max_platen_stress      = prm.get_double("Maximum platen stress");
     platen_speed           = prm.get_double("Platen speed");
     max_time               = prm.get_double("Maximum time");
+    rest_criterion         = prm.get_double("Rest criterion");
     max_grains             = prm.get_double("Maximum grains");
     seed                   = static_cast<unsigned int>(prm.get_integer("Seed"));
     layer_height           = prm.get_double("Layer height");
@@ -189,6 +194,7 @@ namespace interlock::dem
       p.max_platen_stress   = in.max_platen_stress;
       p.platen_speed        = in.platen_speed;
       p.max_time            = in.max_time;
+      p.rest_criterion      = in.rest_criterion;
       p.seed                = in.seed;
       if (in.layer_height > 0.)
       {

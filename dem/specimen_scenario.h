@@ -29,6 +29,7 @@ namespace interlock::dem
     double                   max_platen_stress   = 50e3;
     double                   platen_speed        = 0.05;
     double                   max_time            = 10.;
+    double                   rest_criterion      = 1e-6; ///< at rest when E_kin < this × M g d̄
     double                   max_grains          = 2e5;
     double                   layer_height        = 0.;  ///< m above the box floor: prepare in two layers (0: one)
     double                   layer_overfill      = 0.1;
