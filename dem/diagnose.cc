@@ -73,7 +73,9 @@ namespace interlock::dem
                       "A discrepancy is real when the RMS curve error exceeds this many scatters "
                       "(simulation realisations and the data's noise together).");
     prm.declare_entry("Maximum evaluations", "6", Integer(3, 50),
-                      "Parameter values the 1-D search tries per fitted candidate.");
+                      "Parameter values the 1-D search tries per fitted candidate. The fitted value is the "
+                      "vertex of the least-squares parabola through them (when it lies among them), run once "
+                      "more.");
     prm.declare_entry("Parallel runs", "0", Integer(0, 256), "Simulations run at a time; 0: one per core.");
     prm.declare_entry("Strain step", "0.0025", Double(1e-5, 0.1),
                       "Spacing of the common shear-strain grid curves are compared on (fraction).");
@@ -982,32 +984,59 @@ namespace interlock::dem
           break;
         evaluate({next});
       }
-      const auto   best = std::min_element(J.begin(), J.end(), [](const auto &a, const auto &b) { return a.second < b.second; });
-      c.value           = best->first;
-      c.fitted          = true;
+      // The least-squares parabola through every value tried (centred on @p x0): its
+      // coefficients (J, slope, curvature). In a noisy, flat objective its vertex estimates
+      // the minimum better than the best single value (whose J may win by noise alone).
+      const auto parabola = [&](const double x0) {
+        Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d b = Eigen::Vector3d::Zero();
+        for (const auto &[x, y] : J)
+        {
+          const Eigen::Vector3d phi(1., x - x0, (x - x0) * (x - x0));
+          A += phi * phi.transpose();
+          b += y * phi;
+        }
+        return Eigen::Vector3d(A.ldlt().solve(b));
+      };
+      const auto by_objective = [](const auto &a, const auto &b) { return a.second < b.second; };
+      c.value = std::min_element(J.begin(), J.end(), by_objective)->first;
+      if (J.size() >= 4)
+      {
+        const Eigen::Vector3d q = parabola(c.value);
+        if (q(2) > 0.)
+        {
+          const double vertex = c.value - q(1) / (2. * q(2));
+          // Only inside the values tried: outside, the parabola extrapolates.
+          if (vertex > J.begin()->first && vertex < J.rbegin()->first)
+          {
+            bool known = false;
+            for (const auto &[v, j] : J)
+              known = known || std::abs(v - vertex) < 2e-3 * range;
+            if (!known)
+              evaluate({vertex});
+            c.value = vertex;
+            for (const auto &[v, j] : J)
+              if (std::abs(v - vertex) < 2e-3 * range)
+                c.value = v;
+          }
+        }
+      }
+      c.fitted = true;
+      for (const auto &[v, j] : J)
+        c.tried.emplace_back(v, std::sqrt(j));
       {
         // The parameter change that raises the objective by its own realisation scatter
         // (jackknife of the calibration error at the fitted value, as J = E²: σ_J = 2 E σ_E).
-        const double sigma_j = std::max(2. * std::sqrt(best->second) * jackknife(calibration, fit_runs[c.value]),
-                                        1e-3 * best->second);
-        // The curvature: a least-squares parabola through every value tried (the three best
-        // alone can be nearly collinear in a noisy objective).
+        const double j_fit   = J.at(c.value);
+        const double sigma_j = std::max(2. * std::sqrt(j_fit) * jackknife(calibration, fit_runs[c.value]), 1e-3 * j_fit);
+        // The curvature: of the least-squares parabola through every value tried (the three
+        // best alone can be nearly collinear in a noisy objective).
         if (J.size() >= 4)
-        {
-          Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
-          Eigen::Vector3d b = Eigen::Vector3d::Zero();
-          for (const auto &[x, y] : J)
-          {
-            const Eigen::Vector3d phi(1., x - c.value, (x - c.value) * (x - c.value));
-            A += phi * phi.transpose();
-            b += y * phi;
-          }
-          curvature = A.ldlt().solve(b)(2);
-        }
+          curvature = parabola(c.value)(2);
         c.uncertainty = curvature > 0. ? std::sqrt(sigma_j / curvature) : nan;
       }
       c.calibration_before = rms_error(calibration, baseline);
-      c.calibration_after  = std::sqrt(best->second);
+      c.calibration_after  = std::sqrt(J.at(c.value));
       if (!held_out.empty())
       {
         const auto runs   = run_variant(settings_of(m, c.value), held_out, seeds,
@@ -1191,6 +1220,15 @@ namespace interlock::dem
          << (c.fitted ? fmt(c.held_out_before) + " → " + fmt(c.held_out_after) : "–") << " | "
          << (c.fitted ? fmt(c.gain) : "–") << " | " << c.note << " |\n";
     }
+    md << "\nThe fits, each value tried with its RMS calibration error (scatters):\n\n";
+    for (const CandidateResult &c : report.candidates)
+      if (c.fitted)
+      {
+        md << "- " << c.mechanism.name << ":";
+        for (const auto &[v, e] : c.tried)
+          md << " " << c.mechanism.symbol << " = " << fmt(v, "%.4g") << ": " << fmt(e, "%.3f") << ";";
+        md << "\n";
+      }
     md << "\nExpected signatures (../shared/reference/literature.md):\n\n";
     for (const CandidateResult &c : report.candidates)
       md << "- **" << c.mechanism.name << "** (" << c.mechanism.symbol << "): " << c.mechanism.signature << "\n";

@@ -7,6 +7,7 @@
 
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace interlock::dem
@@ -89,6 +90,7 @@ namespace interlock::dem
     double held_out_before = 0., held_out_after = 0.;       ///< RMS error over held-out tests
     double gain = 0.;               ///< held_out_before − held_out_after
     unsigned int evaluations = 0;
+    std::vector<std::pair<double, double>> tried; ///< (value, RMS calibration error) of each fit evaluation
     std::string  note;              ///< why rejected, or the evidence
   };
 
