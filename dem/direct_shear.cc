@@ -97,7 +97,8 @@ namespace interlock::dem
     prm.declare_entry("Maximum shear strain", "0.1", Patterns::Double(0., 1.),
                       "Shear strain (displacement / box length) at which the test ends; the seed: 10 %.");
     prm.declare_entry("Record interval", "0.5", Patterns::Double(0.),
-                      "Shear displacement between rows of series.csv (mm); the lab logged every 1 mm.");
+                      "Shear displacement between rows of series.csv (mm); the lab logged every 1 mm. "
+                      "Adjusted to divide the displacement to Maximum shear strain into equal intervals.");
     prm.declare_entry("Maximum consolidation time", "0.5", Patterns::Double(0.),
                       "Simulated time allowed for the platen servo to bring the specimen to the normal "
                       "stress before shearing (s).");
@@ -767,11 +768,13 @@ namespace interlock::dem
 
       // Shearing.
       system.box.set_shear_velocity(sim, sp.shear_speed);
-      const std::uint64_t per_record =
-        std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(sp.record_interval / (sp.shear_speed * dt))));
+      // The steps to the end strain, spread evenly over the records: record k ends at step
+      // k n_steps / n_records, so the series ends at the maximum strain whatever dt is.
       const double        x_end     = sp.max_shear_strain * g.length;
-      const std::uint64_t n_records = static_cast<std::uint64_t>(std::ceil(x_end / (sp.shear_speed * dt * per_record) - 1e-9));
-      ProgressReporter    progress(log, n_records * per_record, prm.simulation.progress, "direct shear " + test.label());
+      const std::uint64_t n_steps   = std::max<std::uint64_t>(1, std::llround(x_end / (sp.shear_speed * dt)));
+      const std::uint64_t n_records = std::clamp<std::uint64_t>(std::llround(x_end / sp.record_interval), 1, n_steps);
+      const auto          end_of    = [&](const std::uint64_t k) { return k * n_steps / n_records; };
+      ProgressReporter    progress(log, n_steps, prm.simulation.progress, "direct shear " + test.label());
       std::unique_ptr<VtuSeriesWriter> snapshots;
       if (!directory.empty())
       {
@@ -791,10 +794,10 @@ namespace interlock::dem
       {
         WallReadings readings;
         if (k > 0)
-          readings = run_sampled(sim, system.box, per_record, 20);
+          readings = run_sampled(sim, system.box, end_of(k) - end_of(k - 1), 20);
         else
           readings.add(sim, system.box);
-        progress.update(k * per_record);
+        progress.update(end_of(k));
         const ShearRecord r = measure(sim, system.box, z0, system.has_geogrid, readings);
         res.series.push_back(r);
         while (next_profile < profile_at.size() && r.shear_strain >= profile_at[next_profile] - 1e-9)

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 namespace interlock::dem
 {
@@ -103,6 +105,22 @@ namespace interlock::dem
                            fmt(settings_.time_step_safety * critical_step_) + " s."));
   }
 
+  namespace
+  {
+    /** The stiffest linear spring (k_n, k_t) a body of material @p mat meets: walls or any material. */
+    std::pair<double, double> stiffest_linear_partner(const ContactModel &contacts, const unsigned int mat)
+    {
+      double kn = contacts.linear_wall[mat].normal_stiffness;
+      double kt = contacts.linear_wall[mat].tangential_stiffness;
+      for (unsigned int b = 0; b < contacts.n_materials; ++b)
+      {
+        kn = std::max(kn, contacts.linear_sphere[mat * contacts.n_materials + b].normal_stiffness);
+        kt = std::max(kt, contacts.linear_sphere[mat * contacts.n_materials + b].tangential_stiffness);
+      }
+      return {kn, kt};
+    }
+  } // namespace
+
   void Simulation::estimate_critical_time_step()
   {
     critical_step_ = std::numeric_limits<double>::max();
@@ -149,13 +167,7 @@ namespace interlock::dem
       const double       r   = spheres_.radius[i];
       if (contacts_.kind == ContactLawKind::linear)
       {
-        double kn = contacts_.linear_wall[mat].normal_stiffness;
-        double kt = contacts_.linear_wall[mat].tangential_stiffness;
-        for (unsigned int b = 0; b < contacts_.n_materials; ++b)
-        {
-          kn = std::max(kn, contacts_.linear_sphere[mat * contacts_.n_materials + b].normal_stiffness);
-          kt = std::max(kt, contacts_.linear_sphere[mat * contacts_.n_materials + b].tangential_stiffness);
-        }
+        const auto [kn, kt] = stiffest_linear_partner(contacts_, mat);
         // Translation sqrt(m/k_n); rotation sqrt(I/(k_t r^2)) = sqrt(0.4 m / k_t).
         const double dt_n = kn > 0. ? std::sqrt(m / kn) : std::numeric_limits<double>::max();
         const double dt_r = kt > 0. ? std::sqrt(0.4 * m / kt) : std::numeric_limits<double>::max();
@@ -196,13 +208,7 @@ namespace interlock::dem
       double              kn = 0., kt = 0.;
       if (contacts_.kind == ContactLawKind::linear)
       {
-        kn = contacts_.linear_wall[mat].normal_stiffness;
-        kt = contacts_.linear_wall[mat].tangential_stiffness;
-        for (unsigned int b = 0; b < contacts_.n_materials; ++b)
-        {
-          kn = std::max(kn, contacts_.linear_sphere[mat * contacts_.n_materials + b].normal_stiffness);
-          kt = std::max(kt, contacts_.linear_sphere[mat * contacts_.n_materials + b].tangential_stiffness);
-        }
+        std::tie(kn, kt) = stiffest_linear_partner(contacts_, mat);
       }
       double dt = std::numeric_limits<double>::max();
       std::string what;

@@ -7,7 +7,7 @@
 // hidden effect) must report no significant discrepancy.
 //   Model: examples/diagnose/model.prm (spheres, about 4 s a test); 3 normal stresses,
 //   the middle one held out. The runs of the baseline and the signature probes are shared by
-//   the cases (the loop caches them in-process), so the suite takes ~6 min on 2 cores.
+//   the cases (the loop caches them in-process), so the suite takes ~9 min on 2 cores.
 
 #include <dem/diagnose.h>
 #include <dem/direct_shear.h>
@@ -104,7 +104,7 @@ namespace
 // Each hidden value is drawn from a generator seeded per case, in a range where the effect is
 // larger than the tiny model's realisation scatter. Tolerance 30 %: the data are one specimen
 // realisation (the loop's are others), and that alone moves the fitted value by about 20 % in
-// this 300-grain model (the jackknife uncertainty the loop reports, e.g. +-0.036 on mu_r 0.16).
+// this 300-grain model (the jackknife uncertainty the loop reports, e.g. +-0.084 on mu_r 0.13).
 constexpr double tolerance = 0.30;
 
 TEST(ModelDataLoop, FindsHiddenRollingResistance)
@@ -125,8 +125,8 @@ TEST(ModelDataLoop, FindsHiddenFrictionDecay)
 // Box-wall friction drawn in [0.2, 0.4] (the model's walls are smooth). On tau and dilation
 // alone its signature is that of rolling resistance in this box (docs/model_data.md); the base
 // stress ratio the data carry (what reaches the bottom past the walls) tells them apart, and
-// the loop names it. Its value is the weak point: measured 0.19 for 0.32 hidden (and 0.09 for
-// 0.16 with the range [0.1, 0.2]), 41-44 % low, beyond the reported uncertainty, which counts
+// the loop names it. Its value is the weak point: measured 0.199 for 0.32 hidden (and 0.09 for
+// 0.16 with the range [0.1, 0.2]), 38-44 % low, beyond the reported uncertainty, which counts
 // the model's realisations but not the data's own specimen. The tolerance here is 50 %, and
 // the 20 % is not met for this mechanism (closing note).
 TEST(ModelDataLoop, FindsHiddenWallFriction)
