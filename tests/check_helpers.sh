@@ -2,9 +2,14 @@
 # counters $passed and $failed, check NAME COMMAND... (PASS when the command succeeds) and
 # refused NAME EXIT-CODE EXPECTED-TEXT STDERR-FILE [FILE...] (PASS when a run of bad input
 # failed naming the problem and wrote none of the finished-looking FILEs) and finish LABEL
-# (prints the counts; fails the test if anything failed).
+# (prints the counts; fails the test if anything failed). INTERLOCK_KEEP_TEST_OUTPUT=1 keeps
+# $work (its path is printed) to look at what a test wrote.
 work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+if [[ -n ${INTERLOCK_KEEP_TEST_OUTPUT:-} ]]; then
+  echo "test outputs kept in $work"
+else
+  trap 'rm -rf "$work"' EXIT
+fi
 passed=0
 failed=0
 check() { # NAME CONDITION-COMMAND...
