@@ -605,6 +605,7 @@ namespace interlock::dem
           << " bonds; time step " << fmt(r.time_step) << " s\n"
           << "  shear speed " << fmt(1e3 * r.shear_speed) << " mm/s, gap between the halves " << fmt(1e3 * r.gap)
           << " mm (the upper half's sides start that far above the shear plane)\n"
+          << "  porosity under the platen as shearing starts " << fmt(r.porosity, "%.4f") << "\n"
           << "  D50 of the grains " << fmt(1e3 * r.d50) << " mm, inertial number " << fmt(r.inertial_number)
           << (r.inertial_number > 1e-3 ? " (above 1e-3: not quasi-static)" : " (quasi-static: < 1e-3)") << "\n"
           << "  peak tau/sigma_n " << fmt(r.peak_ratio, "%.4f") << " at shear strain " << fmt(100. * r.strain_at_peak)
@@ -760,6 +761,7 @@ namespace interlock::dem
           << fmt(grain_coordination(sim)) << ")\n";
 
       const double z0 = sim.walls()[system.box.platen].vertex(0).z;
+      res.porosity    = 1. - solid_volume(sim) / (g.length * g.width * (z0 - g.origin.z));
       double       upper = 0.;
       for (std::size_t k = 0; k < sim.clumps().size(); ++k)
         if (sim.clumps().position[k].z > g.shear_plane_z())
@@ -970,10 +972,10 @@ namespace interlock::dem
       std::ofstream csv(fs::path(dir) / "summary.csv"), md(fs::path(dir) / "summary.md");
       csv << "test,geogrid,sigma_n_kPa,peak_tau_over_sigma_n,strain_at_peak,residual_tau_over_sigma_n,max_dilation,"
              "peak_dilation_angle_deg,efficiency_alpha,interface_force_N,zone_depth_mm,servo_error_max,"
-             "tau_upper_lower_mismatch,stress_check,inertial_number,grains,removed_grains,wall_seconds\n";
-      md << "| test | peak τ/σn | strain at peak | residual τ/σn | max dilation | peak ψ (°) | α | interface force (N) "
+             "tau_upper_lower_mismatch,stress_check,inertial_number,grains,removed_grains,wall_seconds,porosity\n";
+      md << "| test | porosity | peak τ/σn | strain at peak | residual τ/σn | max dilation | peak ψ (°) | α | interface force (N) "
             "| zone depth (mm) | servo error | τ up/low | σ check |\n"
-            "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
       for (const ShearTestResult &r : all)
       {
         const ShearTestResult *ref = nullptr;
@@ -985,15 +987,16 @@ namespace interlock::dem
             << r.strain_at_peak << ',' << r.residual_ratio << ',' << r.max_dilation << ',' << r.peak_dilation_angle << ','
             << (ref ? c.efficiency : 0.) << ',' << c.interface_force << ',' << 1e3 * c.zone_depth << ',' << r.servo_error
             << ',' << r.tau_mismatch << ',' << r.stress_check << ',' << r.inertial_number << ',' << r.n_grains << ','
-            << r.n_removed_grains << ',' << r.wall_seconds << '\n';
-        md << "| " << r.test.label() << " | " << fmt(r.peak_ratio, "%.3f") << " | " << fmt(100. * r.strain_at_peak, "%.2f")
+            << r.n_removed_grains << ',' << r.wall_seconds << ',' << r.porosity << '\n';
+        md << "| " << r.test.label() << " | " << fmt(r.porosity, "%.4f") << " | " << fmt(r.peak_ratio, "%.3f") << " | " << fmt(100. * r.strain_at_peak, "%.2f")
            << " % | " << fmt(r.residual_ratio, "%.3f") << " | " << fmt(100. * r.max_dilation, "%.2f") << " % | "
            << fmt(r.peak_dilation_angle, "%.1f") << " | " << (ref ? fmt(c.efficiency, "%.3f") : std::string("–")) << " | "
            << fmt(c.interface_force, "%.2f") << " | " << fmt(1e3 * c.zone_depth, "%.0f") << " | "
            << fmt(100. * r.servo_error, "%.2f") << " % | " << fmt(100. * r.tau_mismatch, "%.1f") << " % | "
            << fmt(100. * r.stress_check, "%.1f") << " %" << (r.stress_check > stress_check_limit ? " ⚠" : "") << " |\n";
       }
-      md << "\nσn is the applied platen stress; α = tan δ / tan φ against the unreinforced test at the same σn; "
+      md << "\nPorosity: of the specimen under the platen as shearing starts, the geogrid's spheres counted as "
+            "solid; σn is the applied platen stress; α = tan δ / tan φ against the unreinforced test at the same σn; "
             "interface force: mean normal force of contacts in the slice at the shear plane at the profile strain "
             "nearest 5 %; zone depth: furthest distance from the plane to which that profile stays 10 % above the "
             "unreinforced one. Checks: largest servo error after 0.5 % strain, |τ_upper − τ_lower| / τ_upper and "

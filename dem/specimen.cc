@@ -107,19 +107,24 @@ namespace interlock::dem
       .normalized();
   }
 
-  double platen_porosity(const Simulation &simulation, const Vec3 &box_lo, const Vec3 &box_hi)
+  double solid_volume(const Simulation &simulation)
   {
-    const double z_top  = simulation.walls()[5].vertex(0).z;
-    const double volume = (box_hi.x - box_lo.x) * (box_hi.y - box_lo.y) * (z_top - box_lo.z);
-    double       solid  = 0.;
-    const ClumpSet &c = simulation.clumps();
+    double          solid = 0.;
+    const ClumpSet &c     = simulation.clumps();
     for (std::size_t k = 0; k < c.size(); ++k)
       solid += simulation.clump_bodies()[c.shape[k]].solid_volume;
     const SphereSet &s = simulation.spheres();
     for (std::size_t i = 0; i < s.size(); ++i)
       if (s.clump[i] == SphereSet::no_clump)
         solid += 4. / 3. * M_PI * std::pow(s.radius[i], 3);
-    return 1. - solid / volume;
+    return solid;
+  }
+
+  double platen_porosity(const Simulation &simulation, const Vec3 &box_lo, const Vec3 &box_hi)
+  {
+    const double z_top  = simulation.walls()[5].vertex(0).z;
+    const double volume = (box_hi.x - box_lo.x) * (box_hi.y - box_lo.y) * (z_top - box_lo.z);
+    return 1. - solid_volume(simulation) / volume;
   }
 
   double body_coordination_number(const Simulation &simulation)
@@ -172,7 +177,8 @@ namespace interlock::dem
     std::ostringstream out;
     out << n_grains << " grains (" << n_spheres << " spheres), height " << fmt(1e3 * height, "%.1f")
         << " mm\n"
-        << "porosity " << fmt(porosity, "%.4f") << ", dry unit weight " << fmt(1e-3 * dry_unit_weight, "%.2f")
+        << "porosity " << fmt(porosity, "%.4f") << " (as deposited " << fmt(deposited_porosity, "%.4f")
+        << "), dry unit weight " << fmt(1e-3 * dry_unit_weight, "%.2f")
         << " kN/m^3, coordination number " << fmt(coordination_number, "%.2f") << "\n"
         << "platen stress " << fmt(1e-3 * platen_stress, "%.2f") << " kPa; simulated " << fmt(deposition_time)
         << " s deposition, " << fmt(compaction_time) << " s compaction, " << fmt(total_time) << " s in all\n";
@@ -533,6 +539,13 @@ namespace interlock::dem
       z_top = std::max(z_top, sim->spheres().position[i].z + sim->spheres().radius[i]);
     platen.translate({0., 0., z_top + 1e-3 * d_mean - platen.vertex(0).z});
     sim->rebuild_now();
+    report.deposited_porosity = platen_porosity(*sim, p.box_lo, p.box_hi);
+    // (By more than the 0.005 that the compaction itself may overshoot the target.)
+    if (progress && p.target_porosity > 0. && report.deposited_porosity < p.target_porosity - 0.005)
+      progress("specimen: warning: the deposit is already denser (porosity " + fmt(report.deposited_porosity, "%.4f") +
+               ") than Specimen/Target porosity = " + fmt(p.target_porosity, "%.4f") +
+               ", and the platen cannot loosen it: specimens meant to share a porosity will not. Raise "
+               "Specimen/Deposition friction for looser deposits, or lower the target.");
     platen.velocity = {0., 0., -p.platen_speed};
     const double t0 = sim->time();
     for (;;)

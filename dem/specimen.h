@@ -83,6 +83,7 @@ namespace interlock::dem
   {
     std::size_t n_grains = 0, n_spheres = 0;
     double      porosity = 0.;           ///< 1 − V_solid / (A h), h from floor to platen
+    double      deposited_porosity = 0.; ///< the same with the platen just above the deposit, before compaction
     double      dry_unit_weight = 0.;    ///< (1 − n) ρ_s g (N/m³)
     double      coordination_number = 0.; ///< grain–grain contacts per grain (2 N_c / N)
     double      height = 0.;             ///< m, floor to platen
@@ -123,7 +124,10 @@ namespace interlock::dem
                                                const SimulationSettings &settings, SpecimenReport &report,
                                                const std::function<void(const std::string &)> &progress = {});
 
-  /** Porosity of the grains below the top wall (walls()[5] of box_walls()) in the box. */
+  /** Solid volume of the system: each clump's solid (template) volume, and every sphere outside a clump (a geogrid's too). */
+  double solid_volume(const Simulation &simulation);
+
+  /** Porosity of the grains below the top wall (walls()[5] of box_walls()) in the box: 1 − solid_volume / box volume. */
   double platen_porosity(const Simulation &simulation, const Vec3 &box_lo, const Vec3 &box_hi);
 
   /**

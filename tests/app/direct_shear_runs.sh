@@ -49,6 +49,12 @@ ok = len(rows) >= 5 and abs(float(last['platen_speed_mm_s'])) < 0.5 and abs(floa
 sys.exit(0 if ok else 1)"
 done
 check "no FAILED.txt after success" test ! -e "$out/FAILED.txt"
+# Both specimens compacted to Specimen/Target porosity 0.235: within the 0.005 the platen may
+# overshoot it (the grid's spheres count as solid). Consolidation at 6.7 kPa then compacts them
+# further, by different amounts (summary.csv's porosity column, e.g. 0.208 and 0.223).
+check "both specimens prepared within 0.005 of porosity 0.235" awk \
+  '$1 == "porosity" { n++; if ($2 > 0.235 + 1e-4 || $2 < 0.230) bad = 1 } END { exit bad || n != 2 }' \
+  "$out/specimen_unreinforced/summary.txt" "$out/specimen_TG1/summary.txt"
 # summary.csv columns: 1 test, 4 peak, 6 residual, 7 max dilation, 13 tau upper/lower mismatch.
 check "tau from the upper and lower halves agree within 5 %" awk -F, \
   'NR > 1 { if ($13 >= 0.05) bad = 1; n++ } END { exit bad || n != 2 }' "$out/summary.csv"

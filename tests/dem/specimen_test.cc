@@ -141,6 +141,10 @@ TEST(Specimen, CompactsToTargetAndSavedStateContinuesBitwise)
   std::printf("compacted to %.4f:\n%s", p.target_porosity, dense.summary().c_str());
   EXPECT_LE(dense.porosity, p.target_porosity);
   EXPECT_GT(dense.porosity, p.target_porosity - 0.01);
+  // The same deposit (same seed) before compaction: the platen just above it, a little
+  // looser than the as-deposited specimen pressed to contact.
+  EXPECT_GE(dense.deposited_porosity, loose.porosity - 1e-3);
+  EXPECT_GT(dense.deposited_porosity, p.target_porosity);
   EXPECT_GT(dense.platen_stress, 0.);
   EXPECT_NEAR(dense.dry_unit_weight, (1. - dense.porosity) * 2100. * 9.81, 1e-9 * dense.dry_unit_weight);
 
@@ -352,6 +356,24 @@ TEST(Specimen, UnreachableTargetIsReported)
     const std::string what = e.what();
     EXPECT_NE(what.find("Specimen/Target porosity = 0.05 is unreachable"), std::string::npos) << what;
   }
+}
+
+// A target looser than the deposit: the platen cannot loosen it, so the preparation warns and
+// the porosity stays the deposit's, below the target.
+TEST(Specimen, DepositDenserThanTargetIsWarned)
+{
+  SpecimenParameters p = small_box(30);
+  p.target_porosity    = 0.9;
+  SpecimenReport           report;
+  std::vector<std::string> lines;
+  prepare_specimen(p, grain_contacts(), grain_settings(), report,
+                   [&](const std::string &line) { lines.push_back(line); });
+  bool warned = false;
+  for (const std::string &l : lines)
+    warned = warned || l.find("warning: the deposit is already denser") != std::string::npos;
+  EXPECT_TRUE(warned);
+  EXPECT_LT(report.deposited_porosity, 0.9);
+  EXPECT_LE(report.porosity, report.deposited_porosity + 1e-12);
 }
 
 // Bad input: a missing file and a file that is not a saved state are named in the error.
