@@ -7,7 +7,7 @@
 // hidden effect) must report no significant discrepancy.
 //   Model: examples/diagnose/model.prm (spheres, about 4 s a test); 3 normal stresses,
 //   the middle one held out. The runs of the baseline and the signature probes are shared by
-//   the cases (the loop caches them in-process), so the suite takes ~9 min on 2 cores.
+//   the cases (the loop caches them in-process), so the suite takes 9-11 min on 2 cores.
 
 #include <dem/diagnose.h>
 #include <dem/direct_shear.h>
