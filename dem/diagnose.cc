@@ -24,6 +24,7 @@
 #include <map>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
@@ -952,6 +953,13 @@ namespace interlock::dem
         }
       };
       const double range = c.upper - c.lower;
+      // A value already tried within 2e-3 of the range of @p x (the search does not repeat it).
+      const auto tried_near = [&](const double x) -> std::optional<double> {
+        for (const auto &[v, j] : J)
+          if (std::abs(v - x) < 2e-3 * range)
+            return v;
+        return std::nullopt;
+      };
       const double p0    = std::clamp(c.linear_estimate, c.lower, c.upper);
       const double h     = std::max(0.3 * std::abs(p0 - c.neutral), 0.08 * range);
       evaluate({p0, p0 - h, p0 + h});
@@ -977,10 +985,7 @@ namespace interlock::dem
             next = y0 < y2 ? x0 - (x2 - x0) : x2 + (x2 - x0); // concave: walk downhill
           next = std::clamp(next, std::max(c.lower, x0 - 2. * (x2 - x0)), std::min(c.upper, x2 + 2. * (x2 - x0)));
         }
-        bool known = false;
-        for (const auto &[v, j] : J)
-          known = known || std::abs(v - next) < 2e-3 * range;
-        if (!std::isfinite(next) || known)
+        if (!std::isfinite(next) || tried_near(next))
           break;
         evaluate({next});
       }
@@ -1009,15 +1014,13 @@ namespace interlock::dem
           // Only inside the values tried: outside, the parabola extrapolates.
           if (vertex > J.begin()->first && vertex < J.rbegin()->first)
           {
-            bool known = false;
-            for (const auto &[v, j] : J)
-              known = known || std::abs(v - vertex) < 2e-3 * range;
-            if (!known)
+            if (const auto known = tried_near(vertex))
+              c.value = *known;
+            else
+            {
               evaluate({vertex});
-            c.value = vertex;
-            for (const auto &[v, j] : J)
-              if (std::abs(v - vertex) < 2e-3 * range)
-                c.value = v;
+              c.value = vertex;
+            }
           }
         }
       }
