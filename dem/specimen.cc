@@ -209,7 +209,11 @@ namespace interlock::dem
     AssertThrow(g > 0., ExcMessage("Specimen preparation needs gravity (Simulation/Gravity)."));
     AssertThrow(p.obstacle_centre.size() == p.obstacle_radius.size(),
                 ExcMessage("Specimen: obstacle centres and radii differ in number."));
+    AssertThrow(!p.compaction_friction || *p.compaction_friction >= 0.,
+                ExcMessage("Specimen/Compaction friction must be >= 0, got " + fmt(p.compaction_friction.value_or(0.)) +
+                           "."));
     const ContactModel deposition_model = with_friction(model, p.deposition_friction);
+    const ContactModel compaction_model = with_friction(model, p.compaction_friction.value_or(p.deposition_friction));
 
     // (1) Random sequential addition, largest grains first.
     std::mt19937_64                        rng(p.seed);
@@ -369,7 +373,7 @@ namespace interlock::dem
         deposit(height_a, "deposition of the lower layer");
 
         // Strike off what lies above the level, then tamp the rest down to it with the top wall
-        // (at the deposition friction).
+        // (at the compaction friction).
         std::vector<std::size_t> keep;
         for (std::size_t k = 0; k < sim->clumps().size(); ++k)
           if (sim->clumps().position[k].z <= z_level)
@@ -392,6 +396,7 @@ namespace interlock::dem
           sim = std::move(t);
         }
         sim->setup();
+        sim->set_contact_model(compaction_model);
         e_rest = p.rest_criterion * mass * g * d_mean;
         Wall  &tamper = sim->walls()[5];
         double z_top  = p.box_lo.z;
@@ -545,7 +550,9 @@ namespace interlock::dem
       progress("specimen: warning: the deposit is already denser (porosity " + fmt(report.deposited_porosity, "%.4f") +
                ") than Specimen/Target porosity = " + fmt(p.target_porosity, "%.4f") +
                ", and the platen cannot loosen it: specimens meant to share a porosity will not. Raise "
-               "Specimen/Deposition friction for looser deposits, or lower the target.");
+               "Specimen/Deposition friction for looser deposits (Specimen/Compaction friction keeps the "
+               "compaction's), or lower the target.");
+    sim->set_contact_model(compaction_model);
     platen.velocity = {0., 0., -p.platen_speed};
     const double t0 = sim->time();
     for (;;)
@@ -559,7 +566,8 @@ namespace interlock::dem
                   ExcMessage("Specimen/Target porosity = " + fmt(p.target_porosity) +
                              " is unreachable: the platen stress reached Specimen/Maximum platen stress = " +
                              fmt(1e-3 * p.max_platen_stress) + " kPa at porosity " + fmt(n, "%.4f") +
-                             ". Lower Specimen/Deposition friction, raise the maximum platen stress, or "
+                             ". Lower Specimen/Compaction friction (or Deposition friction), raise the maximum "
+                             "platen stress, or "
                              "aim for a looser specimen."));
     }
     platen.velocity        = {};

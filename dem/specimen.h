@@ -46,7 +46,13 @@ namespace interlock::dem
     std::vector<ClumpBody> shapes;  ///< grain shapes (any size: each grain is scaled to its diameter)
     std::vector<double> diameters;  ///< equivalent-sphere diameter of each grain (m), e.g. from a grading
     double density = 2100.;         ///< grain density ρ_s (kg/m³); the seed study's value
-    double deposition_friction = 0.1; ///< grain–grain friction while depositing and compacting
+    double deposition_friction = 0.1; ///< grain–grain friction while depositing
+    /**
+     * Grain–grain friction while the tamper and the platen compact (unset: the deposition
+     * friction). A deposit at a higher friction is looser, so that every specimen can be
+     * compacted to one target porosity: the platen only compacts and cannot loosen a deposit.
+     */
+    std::optional<double> compaction_friction;
     /** Target porosity n; 0: as deposited (the platen is only brought into contact). */
     double target_porosity = 0.;
     double max_platen_stress = 50e3; ///< Pa: give up compaction beyond this
@@ -113,7 +119,8 @@ namespace interlock::dem
    * which is struck off and tamped to its level, and again for the grains above.
    *
    * @p model is the final contact model (its sphere–sphere friction is replaced by the
-   * deposition friction for steps 2–3); @p settings the time loop's. @p progress, if given,
+   * deposition friction for step 2 and by the compaction friction, the tamping included, for
+   * step 3); @p settings the time loop's. @p progress, if given,
    * receives a line now and then.
    *
    * Throws, naming the parameter, if the grains do not fit the generation region, if the

@@ -30,6 +30,27 @@ namespace interlock::dem
         p = fs::path(input_directory) / p;
       return p.string();
     }
+
+    /** An optional number >= 0 of the input: empty is unset; anything else must parse whole. */
+    std::optional<double> optional_nonnegative(const std::string &text, const std::string &entry)
+    {
+      const std::string t = dealii::Utilities::trim(text);
+      if (t.empty())
+        return std::nullopt;
+      double      v   = -1.;
+      std::size_t end = 0;
+      try
+      {
+        v = std::stod(t, &end);
+      }
+      catch (const std::exception &)
+      {
+        end = 0;
+      }
+      AssertThrow(end == t.size() && v >= 0.,
+                  ExcMessage(entry + " = '" + t + "' is invalid: give a number >= 0, or leave it empty."));
+      return v;
+    }
   } // namespace
 
   void SpecimenInputParameters::declare(ParameterHandler &prm)
@@ -50,8 +71,14 @@ namespace interlock::dem
                       "of the smallest retained class (keeps the mass).");
     prm.declare_entry("Density", "2100", Patterns::Double(0.), "Grain density rho_s (kg/m^3).");
     prm.declare_entry("Deposition friction", "0.1", Patterns::Double(0.),
-                      "Grain-grain friction coefficient while depositing and compacting; lower gives "
-                      "a denser specimen. The Contact friction is restored afterwards.");
+                      "Grain-grain friction coefficient while depositing (and compacting, unless "
+                      "Compaction friction is given); lower gives a denser deposit. The Contact "
+                      "friction is restored afterwards.");
+    prm.declare_entry("Compaction friction", "", Patterns::Anything(),
+                      "Grain-grain friction coefficient (>= 0) while the tamper and the platen compact; "
+                      "empty: the Deposition friction. With a higher Deposition friction every deposit "
+                      "is looser than Target porosity, so that the platen can bring each specimen to it "
+                      "(it cannot loosen a deposit that is denser).");
     prm.declare_entry("Target porosity", "0", Patterns::Double(0., 0.99),
                       "Porosity to compact to (0: as deposited, the platen only brought into contact).");
     prm.declare_entry("Target dry unit weight", "0", Patterns::Double(0.),
@@ -95,6 +122,7 @@ namespace interlock::dem
     scalping               = prm.get("Scalping");
     density                = prm.get_double("Density");
     deposition_friction    = prm.get_double("Deposition friction");
+    compaction_friction    = optional_nonnegative(prm.get("Compaction friction"), "Specimen/Compaction friction");
     target_porosity        = prm.get_double("Target porosity");
     target_dry_unit_weight = 1e3 * prm.get_double("Target dry unit weight");
     estimated_porosity     = prm.get_double("Estimated porosity");
@@ -190,6 +218,7 @@ namespace interlock::dem
       p.generation_height   = in.generation_height;
       p.density             = in.density;
       p.deposition_friction = in.deposition_friction;
+      p.compaction_friction = in.compaction_friction;
       p.target_porosity     = target;
       p.max_platen_stress   = in.max_platen_stress;
       p.platen_speed        = in.platen_speed;

@@ -6,6 +6,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -22,6 +23,7 @@ namespace interlock::dem
     std::string              scalping      = "replace";
     double                   density       = 2100.;
     double                   deposition_friction = 0.1;
+    std::optional<double>    compaction_friction;        ///< unset: the deposition friction
     double                   target_porosity     = 0.;
     double                   target_dry_unit_weight = 0.; ///< N/m³ (the .prm takes kN/m³)
     double                   estimated_porosity  = 0.4;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The specimen scenario as CI runs it: a short preparation writes the saved state, the VTU
 # files, the generated grading and a summary with porosity and unit weight; bad input (a
-# missing template file, an impossible unit weight, a layer above the box) fails with a message naming the entry,
+# missing template file, an impossible unit weight, a layer above the box, a compaction friction
+# that is not a number) fails with a message naming the entry,
 # a non-zero exit, FAILED.txt and no summary.
 #   specimen_runs.sh INTERLOCK_EXECUTABLE REPOSITORY_ROOT
 set -u
@@ -52,5 +53,10 @@ check "two-layer summary reports the level" grep -q "in two layers: the lower on
 prm=$(make_prm highlayer "/subsection Specimen/,/^end\$/ s|^end\$|  set Layer height = 0.05\nend|")
 "$exe" "$prm" > "$work/highlayer.log" 2>&1
 refused "layer above the box" $? "Specimen/Layer height" "$work/highlayer.log" "$work/highlayer/summary.txt"
+
+prm=$(make_prm badfriction "/subsection Specimen/,/^end\$/ s|^end\$|  set Compaction friction = low\nend|")
+"$exe" "$prm" > "$work/badfriction.log" 2>&1
+refused "compaction friction that is not a number" $? "Specimen/Compaction friction = 'low' is invalid" \
+  "$work/badfriction.log" "$work/badfriction/summary.txt"
 
 finish "app.specimen"

@@ -376,6 +376,40 @@ TEST(Specimen, DepositDenserThanTargetIsWarned)
   EXPECT_LE(report.porosity, report.deposited_porosity + 1e-12);
 }
 
+// A looser deposit at a higher deposition friction, compacted at a lower compaction friction to
+// the porosity the low-friction deposit had: the same grains (same seed) deposited at μ = 0.6
+// stand looser than at 0.1 (by more than the 0.005 the compaction may overshoot), the platen
+// reaches the low-friction porosity at μ = 0.1 and stops there (within 0.01, as above), so that
+// specimens of different deposits can share one porosity. A negative friction is refused by name.
+TEST(Specimen, LooserDepositIsCompactedAtTheCompactionFriction)
+{
+  SpecimenReport dense;
+  prepare_specimen(small_box(), grain_contacts(), grain_settings(), dense);
+
+  SpecimenParameters p  = small_box();
+  p.deposition_friction = 0.6;
+  p.compaction_friction = 0.1;
+  p.target_porosity     = dense.porosity;
+  SpecimenReport loose;
+  prepare_specimen(p, grain_contacts(), grain_settings(), loose);
+  std::printf("deposited at mu 0.1: n = %.4f; at mu 0.6: n = %.4f, compacted at mu 0.1 to %.4f\n",
+              dense.deposited_porosity, loose.deposited_porosity, loose.porosity);
+  EXPECT_GT(loose.deposited_porosity, dense.deposited_porosity + 0.005);
+  EXPECT_LE(loose.porosity, p.target_porosity);
+  EXPECT_GT(loose.porosity, p.target_porosity - 0.01);
+
+  p.compaction_friction = -0.1;
+  try
+  {
+    prepare_specimen(p, grain_contacts(), grain_settings(), loose);
+    FAIL() << "a negative compaction friction was accepted";
+  }
+  catch (const std::exception &e)
+  {
+    EXPECT_NE(std::string(e.what()).find("Specimen/Compaction friction must be >= 0"), std::string::npos) << e.what();
+  }
+}
+
 // Bad input: a missing file and a file that is not a saved state are named in the error.
 TEST(Specimen, LoadingABadFileNamesIt)
 {
