@@ -533,7 +533,8 @@ namespace interlock::dem
     deposit(sim->walls()[5].vertex(0).z - p.box_lo.z, "deposition");
     report.deposition_time = elapsed + sim->time();
     if (progress)
-      progress("specimen: deposited at t = " + fmt(report.deposition_time) + " s, grains at rest");
+      progress("specimen: deposited at t = " + fmt(report.deposition_time) + " s (" + fmt(sim->time(), "%.3f") +
+               " s for this deposit), grains at rest");
 
     // (3) Lower the platen until the target porosity (or first contact).
     Wall        &platen = sim->walls()[5];
