@@ -16,4 +16,6 @@ interlock_setup_target(dem_diagnose_test)
 target_compile_definitions(dem_diagnose_test PRIVATE INTERLOCK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            INTERLOCK_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/diagnose")
 add_test(NAME dem.diagnose COMMAND dem_diagnose_test)
-set_tests_properties(dem.diagnose PROPERTIES TIMEOUT 1500)
+# About 11 min on this machine kind, but 22 min on 2026-12-20 (the whole suite ran 2x slower
+# that day): the limit guards against a hang, not a slow machine.
+set_tests_properties(dem.diagnose PROPERTIES TIMEOUT 2700)
