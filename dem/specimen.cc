@@ -568,8 +568,7 @@ namespace interlock::dem
                              " is unreachable: the platen stress reached Specimen/Maximum platen stress = " +
                              fmt(1e-3 * p.max_platen_stress) + " kPa at porosity " + fmt(n, "%.4f") +
                              ". Lower Specimen/Compaction friction (or Deposition friction), raise the maximum "
-                             "platen stress, or "
-                             "aim for a looser specimen."));
+                             "platen stress, or aim for a looser specimen."));
     }
     platen.velocity        = {};
     report.compaction_time = sim->time() - t0;

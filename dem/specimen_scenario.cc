@@ -31,25 +31,15 @@ namespace interlock::dem
       return p.string();
     }
 
-    /** An optional number >= 0 of the input: empty is unset; anything else must parse whole. */
+    /** An optional number >= 0 of the input: empty is unset; anything else must be one. */
     std::optional<double> optional_nonnegative(const std::string &text, const std::string &entry)
     {
       const std::string t = dealii::Utilities::trim(text);
       if (t.empty())
         return std::nullopt;
-      double      v   = -1.;
-      std::size_t end = 0;
-      try
-      {
-        v = std::stod(t, &end);
-      }
-      catch (const std::exception &)
-      {
-        end = 0;
-      }
-      AssertThrow(end == t.size() && v >= 0.,
+      AssertThrow(Patterns::Double(0.).match(t),
                   ExcMessage(entry + " = '" + t + "' is invalid: give a number >= 0, or leave it empty."));
-      return v;
+      return dealii::Utilities::string_to_double(t);
     }
   } // namespace
 
