@@ -127,8 +127,10 @@ TEST(ModelDataLoop, FindsHiddenFrictionDecay)
 // stress ratio the data carry (what reaches the bottom past the walls) tells them apart, and
 // the loop names it. Its value is the weak point: measured 0.199 for 0.32 hidden (and 0.09 for
 // 0.16 with the range [0.1, 0.2]), 38-44 % low, beyond the reported uncertainty, which counts
-// the model's realisations but not the data's own specimen. The tolerance here is 50 %, and
-// the 20 % is not met for this mechanism (closing note).
+// the model's realisations but not the data's own specimen. The cause is measured
+// (docs/model_data.md, "Why the wall friction comes out low"): the response to wall friction
+// differs from specimen to specimen, the data's two are weak responders and one of the loop's
+// three jams. The tolerance here is 50 %, and the 20 % is not met for this mechanism.
 TEST(ModelDataLoop, FindsHiddenWallFriction)
 {
   Case c{"walls", "wall friction", {"Contact/Walls", "Friction coefficient", ""}, draw(13, 0.2, 0.4)};
