@@ -63,6 +63,7 @@ namespace interlock::dem
     if (!any)
       return;
     double released = 0.;
+    bool   unbonded = false; // a bond lost its last part: its pair becomes a contact candidate
     for (std::size_t k = 0; k < bonds_.size(); ++k)
       if (bond_breaks_[k])
       {
@@ -71,14 +72,19 @@ namespace interlock::dem
         BondCoefficients    c     = bonds_.coefficients[k];
         BondState           state = bonds_.state[k];
         BondLoad            load;
+        const bool was_bonded = bonds_.intact[k] != 0;
         break_bond_parts(bond_breaks_[k], bond_laws_[bonds_.law[k]], bonds_.section[k],
                          norm(dx) - bonds_.rest_length[k], c, state, bonds_.intact[k], released);
+        unbonded |= was_bonded && bonds_.intact[k] == 0;
         bond_step<false>(c, dx, v[j] - v[i], omega[i], omega[j], bonds_.rest_length[k], dt, state, load);
         bonds_.coefficients.set(k, c);
         bonds_.state.set(k, state);
         bonds_.load.set(k, load);
       }
     released_by_breakage_ += released;
-    bonds_broke_ = true;
+    // A bond with a part left still excludes its pair from the contacts (index_bonds()), so the
+    // neighbour lists need rebuilding only when the last part goes. (Rebuilding at every part
+    // that broke gave a TG1 direct shear test a rebuild every 30 steps.)
+    bonds_broke_ = bonds_broke_ || unbonded;
   }
 } // namespace interlock::dem

@@ -54,6 +54,8 @@ namespace interlock::dem
         ++g.n_broken;
       else
       {
+        if (simulation.bond_laws()[bonds.law[k]].has_parallel_bond() && !(bonds.intact[k] & parallel_intact))
+          ++g.n_parallel_broken;
         const double f = std::hypot(reports[k].normal_force, reports[k].shear_force);
         g.mean_force += f;
         g.max_force = std::max(g.max_force, f);

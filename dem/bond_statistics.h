@@ -26,12 +26,14 @@ namespace interlock::dem
   /**
    * Statistics of the bonds of one group (one geogrid). Forces are the magnitudes of the bond
    * force vectors (normal and shear together) of intact bonds. The strain of a rib is its
-   * change of length over its length at bonding, Σ(d − d₀)/Σ d₀ over its bonds.
+   * change of length over its length at bonding, Σ(d − d₀)/Σ d₀ over its bonds. A bond is
+   * broken when all its parts are; one whose parallel bond broke while its contact bond holds
+   * is counted in n_parallel_broken instead: it still joins its spheres, but carries no moment.
    */
   struct BondGroupStatistics
   {
     std::uint32_t group = 0;
-    std::size_t   n_bonds = 0, n_broken = 0, n_ribs = 0;
+    std::size_t   n_bonds = 0, n_broken = 0, n_parallel_broken = 0, n_ribs = 0;
     double        mean_force = 0., max_force = 0.;          ///< N
     double        mean_rib_strain = 0., max_rib_strain = 0.; ///< –, max by magnitude (signed)
   };

@@ -484,6 +484,7 @@ namespace interlock::dem
             r.bond_max_force  = b.max_force;
             r.rib_max_strain  = b.max_rib_strain;
             r.n_broken_bonds  = b.n_broken;
+            r.n_parallel_broken_bonds = b.n_parallel_broken;
           }
       r.energies     = sim.energies();
       r.energy_error = sim.energy_balance_error();
@@ -511,7 +512,7 @@ namespace interlock::dem
       out << "shear_displacement_mm,shear_strain,tau_kPa,tau_lower_kPa,sigma_n_platen_kPa,sigma_n_plane_kPa,"
              "tau_over_sigma_n,tau_over_sigma_n_plane,normal_strain,coordination,F_xx,F_yy,F_zz,F_xy,F_xz,F_yz,"
              "contact_stress_zz_kPa,boundary_stress_zz_kPa,bond_mean_force_N,bond_max_force_N,rib_max_strain,"
-             "broken_bonds,E_kinetic_J,E_elastic_J,E_bond_J,D_friction_J,D_viscous_J,D_local_J,W_walls_J,"
+             "broken_bonds,parallel_broken_bonds,E_kinetic_J,E_elastic_J,E_bond_J,D_friction_J,D_viscous_J,D_local_J,W_walls_J,"
              "energy_error_J,time_s\n";
       out.precision(8);
       for (const ShearRecord &r : res.series)
@@ -523,7 +524,7 @@ namespace interlock::dem
             << r.coordination << ',' << r.fabric[0][0] << ',' << r.fabric[1][1] << ',' << r.fabric[2][2] << ','
             << r.fabric[0][1] << ',' << r.fabric[0][2] << ',' << r.fabric[1][2] << ',' << 1e-3 * r.contact_stress_zz
             << ',' << 1e-3 * r.boundary_stress_zz << ',' << r.bond_mean_force << ',' << r.bond_max_force << ','
-            << r.rib_max_strain << ',' << r.n_broken_bonds << ',' << e.kinetic() << ',' << e.elastic << ','
+            << r.rib_max_strain << ',' << r.n_broken_bonds << ',' << r.n_parallel_broken_bonds << ',' << e.kinetic() << ',' << e.elastic << ','
             << e.bond_elastic << ',' << e.dissipated_friction << ',' << e.dissipated_viscous << ','
             << e.dissipated_local_damping << ',' << e.work_by_walls << ',' << r.energy_error << ',' << r.time << '\n';
       }
@@ -618,6 +619,10 @@ namespace interlock::dem
           << fmt(100. * r.servo_mean_error) << " %) after 0.5 % strain; tau upper vs lower "
           << fmt(100. * r.tau_mismatch) << " %; contact vs boundary stress " << fmt(100. * r.stress_check)
           << " % (5 % allowed); energy balance " << fmt(100. * r.energy_error) << " % of the wall work\n";
+      if (r.n_geogrid_bonds > 0 && !r.series.empty())
+        out << "  geogrid at the end: " << r.series.back().n_broken_bonds << " of " << r.n_geogrid_bonds
+            << " bonds broken, " << r.series.back().n_parallel_broken_bonds
+            << " more with the parallel bond broken and the contact bond holding (they carry no moment)\n";
       if (r.stress_check > stress_check_limit)
         out << "  warning: around the peak the contacts in the specimen carry " << fmt(100. * r.stress_check)
             << " % more or less vertical stress than the platen and base (5 % allowed): the peak is not the "

@@ -92,7 +92,8 @@ namespace interlock::dem
     double contact_stress_zz = 0.;  ///< Pa, from contacts, in the specimen
     double boundary_stress_zz = 0.; ///< Pa, mean of platen and bottom
     double bond_mean_force = 0., bond_max_force = 0., rib_max_strain = 0.;
-    std::size_t n_broken_bonds = 0;
+    std::size_t n_broken_bonds = 0;          ///< every part broken
+    std::size_t n_parallel_broken_bonds = 0; ///< parallel bond broken, contact bond holding (no moment carried)
     EnergyBalance energies;
     double energy_error = 0.;       ///< J
     double time = 0.;               ///< s

@@ -116,17 +116,21 @@ def main():
 
     reinforced = [t for t in tests if not t.startswith("unreinforced")]
     if reinforced:
-        fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.6))
+        fig, (a, b, c) = plt.subplots(1, 3, figsize=(13, 3.6))
         for t in reinforced:
             s = series[t]
             strain = [100 * v for v in column(s, "shear_strain")]
             a.plot(strain, column(s, "bond_max_force_N"), **line(t))
             b.plot(strain, [100 * v for v in column(s, "rib_max_strain")], **line(t))
+            if s and "parallel_broken_bonds" in s[0]:  # series written before 2026-12-20 lack it
+                c.plot(strain, column(s, "parallel_broken_bonds"), **line(t))
         a.set_xlabel("shear strain [%]")
         a.set_ylabel("largest bond force [N]")
         b.set_xlabel("shear strain [%]")
         b.set_ylabel("largest rib strain [%]")
-        for ax in (a, b):
+        c.set_xlabel("shear strain [%]")
+        c.set_ylabel("bonds with the parallel part broken")
+        for ax in (a, b, c):
             ax.grid(alpha=0.3)
             ax.legend(fontsize=8)
         fig.tight_layout()

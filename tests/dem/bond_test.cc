@@ -5,6 +5,7 @@
 
 #include "test_helpers.h"
 
+#include <dem/bond_statistics.h>
 #include <dem/measurements.h>
 
 #include <deal.II/base/exceptions.h>
@@ -255,6 +256,41 @@ TEST(ParallelBond, BrokenBondBecomesOrdinaryContact)
   ASSERT_GT(overlap, 0.);
   const double kn = contact_model().linear_sphere[0].normal_stiffness;
   EXPECT_LT(rel(-p.force_on_a().x, kn * overlap), 1e-9);
+}
+
+// A bond whose parallel part breaks while its contact bond holds still joins its spheres: it
+// pulls with the contact bond's spring alone (1e-9), is not counted as broken but as
+// parallel-broken, and costs no neighbour rebuild (its pair stays out of the contacts). Only
+// when the contact bond goes too does the pair become a contact candidate (one rebuild).
+TEST(ParallelBond, PartlyBrokenBondHoldsWithItsContactBond)
+{
+  ParallelBond law            = bond_law();
+  law.moment_contribution     = 0.;
+  law.tensile_strength        = 1e5; // Pa: breaks after k̄_n Δd = 1e5 Pa, Δd = 0.1 µm
+  law.contact_normal_stiffness = 1e4; // N/m
+  law.contact_shear_stiffness  = 1e4;
+  law.contact_normal_strength  = 1e4 * 0.5e-6; // N: breaks at Δd = 0.5 µm
+  const double dt = 1e-7, v = 1e-2; // 0.001 µm per step
+  Pair         p(law, dt);
+  p.sim.setup();
+  p.sim.spheres().velocity[1] = {v, 0., 0.};
+  const std::uint64_t rebuilds = p.sim.n_neighbor_rebuilds();
+  p.sim.run_steps(300); // Δd = 0.3 µm: the parallel part has broken, the contact bond holds
+  ASSERT_EQ(p.sim.n_broken_bonds(), 0u);
+  ASSERT_EQ(p.sim.bonds().intact[0], contact_intact);
+  const std::vector<BondGroupStatistics> stats = bond_group_statistics(p.sim);
+  ASSERT_EQ(stats.size(), 1u);
+  EXPECT_EQ(stats[0].n_broken, 0u);
+  EXPECT_EQ(stats[0].n_parallel_broken, 1u);
+  EXPECT_EQ(p.sim.n_neighbor_rebuilds(), rebuilds);
+  const double stretch = norm(p.sim.spheres().position[1] - p.sim.spheres().position[0]) - 2. * radius;
+  EXPECT_LT(rel(p.force_on_a().x, law.contact_normal_stiffness * stretch), 1e-9);
+
+  p.sim.run_steps(300); // Δd = 0.6 µm: the contact bond has broken too
+  ASSERT_EQ(p.sim.n_broken_bonds(), 1u);
+  EXPECT_EQ(bond_group_statistics(p.sim)[0].n_parallel_broken, 0u); // counted as broken now
+  EXPECT_EQ(p.sim.n_neighbor_rebuilds(), rebuilds + 1);
+  EXPECT_EQ(norm(p.force_on_a()), 0.);
 }
 
 // Bond state is part of a saved state: a vibrating chain saved and loaded continues bit for bit.
