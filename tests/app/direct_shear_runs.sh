@@ -63,10 +63,12 @@ check "unreinforced: a peak (10 % above the residual) and dilation" awk -F, \
 # The seed's findings for TG1 against unreinforced: the higher peak tau/sigma_n and the lower
 # dilation. Both specimens are compacted to the same porosity (0.235) on the same levelled lower
 # layer, as the lab prepares both to one unit weight. Seed 1, time step 3.5e-6 s, measured
-# 2026-12-18: TG1 peak 1.950 against 1.386 (alpha 1.41), max dilation 2.69 against 2.82 %. One
-# realisation: single quick-tier peaks scatter by 15-25 % (docs/direct_shear.md, "What is
-# missing"); the peak's margin here is 41 %, the dilation's 5 % (at 2e-6 s the same input gave
-# 2.010 against 1.386 and 2.79 against 4.25 %: the sign held, the size did not).
+# 2026-12-20 (after the bond fix, a round-off change for TG1's test): TG1 peak 2.001 against
+# 1.386 (alpha 1.44), max dilation 2.806 against 2.819 %. Before it (2026-12-18): 1.950 and
+# 2.69 %. One realisation: single quick-tier peaks scatter by 15-25 % (docs/direct_shear.md,
+# "What is missing"); the peak's margin here is 44 %, the dilation's only 0.5 % (at 2e-6 s the
+# same input gave 2.010 against 1.386 and 2.79 against 4.25 %: the sign held, the size did not).
+# The dilation check is the fragile one: another realisation may flip it.
 awk -F, '$1 ~ /_6.7kPa$/ { printf "  %s: peak tau/sigma_n %.3f, max dilation %.2f %%\n", $1, $4, 100 * $7 }' "$out/summary.csv"
 check "TG1 peak tau/sigma_n above the unreinforced one" awk -F, \
   '$1 == "unreinforced_6.7kPa" { u = $4 } $1 == "TG1_6.7kPa" { t = $4 } END { exit !(u > 0 && t > u) }' "$out/summary.csv"
