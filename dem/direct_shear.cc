@@ -512,8 +512,8 @@ namespace interlock::dem
       out << "shear_displacement_mm,shear_strain,tau_kPa,tau_lower_kPa,sigma_n_platen_kPa,sigma_n_plane_kPa,"
              "tau_over_sigma_n,tau_over_sigma_n_plane,normal_strain,coordination,F_xx,F_yy,F_zz,F_xy,F_xz,F_yz,"
              "contact_stress_zz_kPa,boundary_stress_zz_kPa,bond_mean_force_N,bond_max_force_N,rib_max_strain,"
-             "broken_bonds,parallel_broken_bonds,E_kinetic_J,E_elastic_J,E_bond_J,D_friction_J,D_viscous_J,D_local_J,W_walls_J,"
-             "energy_error_J,time_s\n";
+             "broken_bonds,parallel_broken_bonds,E_kinetic_J,E_elastic_J,E_bond_J,D_friction_J,D_viscous_J,"
+             "D_local_J,W_walls_J,energy_error_J,time_s\n";
       out.precision(8);
       for (const ShearRecord &r : res.series)
       {
@@ -524,9 +524,10 @@ namespace interlock::dem
             << r.coordination << ',' << r.fabric[0][0] << ',' << r.fabric[1][1] << ',' << r.fabric[2][2] << ','
             << r.fabric[0][1] << ',' << r.fabric[0][2] << ',' << r.fabric[1][2] << ',' << 1e-3 * r.contact_stress_zz
             << ',' << 1e-3 * r.boundary_stress_zz << ',' << r.bond_mean_force << ',' << r.bond_max_force << ','
-            << r.rib_max_strain << ',' << r.n_broken_bonds << ',' << r.n_parallel_broken_bonds << ',' << e.kinetic() << ',' << e.elastic << ','
-            << e.bond_elastic << ',' << e.dissipated_friction << ',' << e.dissipated_viscous << ','
-            << e.dissipated_local_damping << ',' << e.work_by_walls << ',' << r.energy_error << ',' << r.time << '\n';
+            << r.rib_max_strain << ',' << r.n_broken_bonds << ',' << r.n_parallel_broken_bonds << ',' << e.kinetic()
+            << ',' << e.elastic << ',' << e.bond_elastic << ',' << e.dissipated_friction << ','
+            << e.dissipated_viscous << ',' << e.dissipated_local_damping << ',' << e.work_by_walls << ','
+            << r.energy_error << ',' << r.time << '\n';
       }
     }
 

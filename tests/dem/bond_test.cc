@@ -264,9 +264,9 @@ TEST(ParallelBond, BrokenBondBecomesOrdinaryContact)
 // when the contact bond goes too does the pair become a contact candidate (one rebuild).
 TEST(ParallelBond, PartlyBrokenBondHoldsWithItsContactBond)
 {
-  ParallelBond law            = bond_law();
-  law.moment_contribution     = 0.;
-  law.tensile_strength        = 1e5; // Pa: breaks after k̄_n Δd = 1e5 Pa, Δd = 0.1 µm
+  ParallelBond law             = bond_law();
+  law.moment_contribution      = 0.;
+  law.tensile_strength         = 1e5; // Pa: breaks after k̄_n Δd = 1e5 Pa, Δd = 0.1 µm
   law.contact_normal_stiffness = 1e4; // N/m
   law.contact_shear_stiffness  = 1e4;
   law.contact_normal_strength  = 1e4 * 0.5e-6; // N: breaks at Δd = 0.5 µm
