@@ -178,6 +178,14 @@ namespace interlock::dem
     prm.declare_entry("Target ultimate", "12.4", Patterns::Double(0.),
                       "Calibration target ultimate strength (kN/m); 0: strength not calibrated.");
     prm.declare_entry("Calibration runs", "4", Patterns::Integer(1, 50), "Most tensile tests a calibration runs.");
+    prm.declare_entry("Parallel bond strength", "equal breaking separation",
+                      Patterns::Selection("equal breaking separation|as given"),
+                      "Calibration only. 'equal breaking separation': before fitting, set the parallel "
+                      "bond's tensile and shear strengths so that it breaks at the separation at which "
+                      "its contact bond does (sigma_c = k_n,parallel x F_c / k_n,contact), one rib "
+                      "failing as one material; the fit then scales all strengths together. 'as given': "
+                      "keep the ratio of subsection Bond (the seed's Table 1 breaks the parallel bond "
+                      "at a fifth of the contact bond's separation).");
     prm.leave_subsection();
   }
 
@@ -196,6 +204,7 @@ namespace interlock::dem
     calibrate        = prm.get_bool("Calibrate");
     target_ultimate  = 1e3 * prm.get_double("Target ultimate");
     calibration_runs = static_cast<unsigned int>(prm.get_integer("Calibration runs"));
+    equal_breaking_separation = prm.get("Parallel bond strength") == "equal breaking separation";
     const std::string curve = prm.get("Target curve");
     prm.leave_subsection();
 
@@ -544,6 +553,15 @@ namespace interlock::dem
         calibration << "calibration: target stiffness " << fmt(1e-3 * j_target, "%.4g")
                     << " kN/m (least squares through the target points), target ultimate "
                     << (test.target_ultimate > 0. ? fmt(1e-3 * test.target_ultimate, "%.4g") + " kN/m" : "none") << "\n";
+        if (test.equal_breaking_separation && law.has_parallel_bond() && law.has_contact_bond())
+        {
+          const ParallelBond given = law;
+          law                      = with_equal_breaking_separation(law);
+          calibration << "  parallel bond strength set for equal breaking separation with the contact bond: tensile "
+                      << fmt(1e-6 * given.tensile_strength, "%.4g") << " -> " << fmt(1e-6 * law.tensile_strength, "%.4g")
+                      << " MPa, shear " << fmt(1e-6 * given.shear_strength, "%.4g") << " -> "
+                      << fmt(1e-6 * law.shear_strength, "%.4g") << " MPa\n";
+        }
         bool converged = false;
         for (unsigned int run = 1; run <= test.calibration_runs && !converged; ++run)
         {

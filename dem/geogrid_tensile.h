@@ -71,6 +71,9 @@ namespace interlock::dem
     std::vector<std::pair<double, double>> target_curve; ///< (strain, N/m)
     double       target_ultimate  = 0.; ///< N/m; 0: strength not calibrated
     unsigned int calibration_runs = 4;
+    /// Calibration: set the parallel bond's strengths so that both parts of a bond break at
+    /// the same separation (with_equal_breaking_separation) before fitting; false: as given.
+    bool equal_breaking_separation = true;
 
     static void declare(dealii::ParameterHandler &prm);
     void        parse(dealii::ParameterHandler &prm);

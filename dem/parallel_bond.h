@@ -47,6 +47,28 @@ namespace interlock::dem
     bool has_contact_bond() const { return contact_normal_stiffness > 0. || contact_shear_stiffness > 0.; }
   };
 
+  /**
+   * @p b with the parallel bond's strengths set so that its two parts, stretched or sheared
+   * alone, break at the same separation δ: the disc's normal stress is k̄_n δ and the contact
+   * bond's force k_n δ, so σ̄_c = k̄_n F_n,c / k_n, and likewise τ̄_c = k̄_s F_s,c / k_s. When
+   * both parts stand for one rib, this makes the rib fail as one material; the contact bond's
+   * strengths stay. A direction in which either part has no spring, or the contact bond no
+   * finite strength, keeps its parallel-bond strength.
+   */
+  inline ParallelBond with_equal_breaking_separation(ParallelBond b)
+  {
+    const auto matched = [](const double disc_stiffness, const double point_stiffness, const double point_strength,
+                            const double disc_strength) {
+      return disc_stiffness > 0. && point_stiffness > 0. && std::isfinite(point_strength) ?
+               disc_stiffness * point_strength / point_stiffness :
+               disc_strength;
+    };
+    b.tensile_strength =
+      matched(b.normal_stiffness, b.contact_normal_stiffness, b.contact_normal_strength, b.tensile_strength);
+    b.shear_strength = matched(b.shear_stiffness, b.contact_shear_stiffness, b.contact_shear_strength, b.shear_strength);
+    return b;
+  }
+
   /** The cross-section of a parallel bond between spheres of radii @p ra, @p rb (m). */
   struct BondSection
   {

@@ -52,6 +52,26 @@ if /usr/bin/python3 -c "import matplotlib" 2> /dev/null; then
   check "plot_tensile.py writes a PNG" bash -c "head -c 4 '$work/ok/tensile.png' | od -c | grep -q 'P   N   G'"
 fi
 
+# With a contact bond, the calibration first gives the parallel bond the strengths at which it
+# breaks at the contact bond's separation (Tensile test/Parallel bond strength, default), and
+# the fit keeps that: in calibrated_bond.prm sigma_c / k_n equals F_c / k_contact (1e-5, the
+# file's 6 digits), in tension and in shear.
+prm=$(make_prm split "s|set Contact bond normal stiffness = 0|set Contact bond normal stiffness = 2e5\n  set Contact bond \
+normal strength = 50|; s|set Contact bond shear stiffness = 0|set Contact bond shear stiffness = 1e5\n  set Contact bond \
+shear strength = 40|")
+"$exe" "$prm" > "$work/split.log" 2>&1
+check "calibration with a contact bond exits 0" test $? -eq 0
+check "the summary says the parallel strengths were matched" \
+  grep -q "parallel bond strength set for equal breaking separation" "$work/split/summary.txt"
+check "calibrated parallel and contact bonds break at the same separation" awk -F' = ' '
+  /Normal stiffness/ && !/Contact/ { kn = $2 } /Shear stiffness/ && !/Contact/ { ks = $2 }
+  /Tensile strength/ { sn = $2 } /^  set Shear strength/ { ss = $2 }
+  /Contact bond normal stiffness/ { cn = $2 } /Contact bond shear stiffness/ { cs = $2 }
+  /Contact bond normal strength/ { fn = $2 } /Contact bond shear strength/ { fs = $2 }
+  function off(a, b) { return a > b ? a / b - 1 : b / a - 1 }
+  END { exit !(cn > 0 && cs > 0 && off(sn / kn, fn / cn) < 1e-5 && off(ss / ks, fs / cs) < 1e-5) }' \
+  "$work/split/calibrated_bond.prm"
+
 prm=$(make_prm badcurve "s|0.01:2.5, 0.02:5.0|0.01-2.5|")
 "$exe" "$prm" > "$work/badcurve.log" 2>&1
 rc=$?

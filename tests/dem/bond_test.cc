@@ -293,6 +293,55 @@ TEST(ParallelBond, PartlyBrokenBondHoldsWithItsContactBond)
   EXPECT_EQ(norm(p.force_on_a()), 0.);
 }
 
+// with_equal_breaking_separation (what the tensile calibration applies by default): the
+// parallel bond's strengths follow from the contact bond's, σ̄_c = k̄_n F_n,c / k_n and
+// τ̄_c = k̄_s F_s,c / k_s, so a pair pulled apart, or slid, loses both parts in one step at the
+// separation F_c / k of the contact bond (within that step's increment), never the parallel
+// part first. The law as given (strengths 1e5 Pa) loses the parallel part at a fifth of it.
+TEST(ParallelBond, EqualBreakingSeparationBreaksBothPartsTogether)
+{
+  for (const bool tension : {true, false})
+  {
+    ParallelBond given             = bond_law();
+    given.moment_contribution      = 0.;
+    given.tensile_strength         = 1e5; // Pa: alone, breaks after 0.1 µm (tension), 0.25 µm (shear)
+    given.shear_strength           = 1e5;
+    given.contact_normal_stiffness = 1e4; // N/m
+    given.contact_shear_stiffness  = 4e3;
+    given.contact_normal_strength  = 1e4 * 0.5e-6; // N: breaks at 0.5 µm
+    given.contact_shear_strength   = 4e3 * 1.25e-6; // N: breaks at 1.25 µm
+    const ParallelBond law = with_equal_breaking_separation(given);
+    EXPECT_LT(rel(law.tensile_strength, 5e5), 1e-12);
+    EXPECT_LT(rel(law.shear_strength, 5e5), 1e-12);
+    EXPECT_EQ(law.contact_normal_strength, given.contact_normal_strength);
+
+    const double u_break = tension ? 0.5e-6 : 1.25e-6;
+    // The threshold falls mid-step (1000.5 steps to it), so that round-off cannot split the
+    // two parts' breakage over two steps.
+    const double dt = 1e-7, v = u_break / (1000.5 * dt);
+    Pair         p(law, dt);
+    p.sim.setup();
+    p.sim.spheres().velocity[1] = tension ? Vec3{v, 0., 0.} : Vec3{0., v, 0.};
+    int step = 0;
+    while (p.sim.bonds().intact[0] == (parallel_intact | contact_intact) && step < 2000)
+    {
+      p.sim.run_steps(1);
+      ++step;
+    }
+    const double u = step * v * dt;
+    std::printf("%s: both parts broke at imposed displacement %.6g m, contact strength/stiffness %.6g m\n",
+                tension ? "tension" : "shear", u, u_break);
+    EXPECT_EQ(p.sim.bonds().intact[0], 0) << "one part outlived the other";
+    EXPECT_GE(u, u_break * (1. - 1e-6));
+    EXPECT_LT(u, u_break + v * dt * (1. + 1e-6));
+  }
+  // Without a finite contact-bond strength there is nothing to match: the law is kept.
+  ParallelBond no_contact = bond_law();
+  no_contact.tensile_strength = 1e5;
+  EXPECT_EQ(with_equal_breaking_separation(no_contact).tensile_strength, 1e5);
+  EXPECT_EQ(with_equal_breaking_separation(no_contact).shear_strength, no_contact.shear_strength);
+}
+
 // Bond state is part of a saved state: a vibrating chain saved and loaded continues bit for bit.
 TEST(ParallelBond, SavedBondsContinueBitwise)
 {
