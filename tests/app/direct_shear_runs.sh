@@ -5,9 +5,9 @@
 # runs; consolidation ends with the platen at rest; tau from the upper and lower halves agree
 # within 5 %; the unreinforced dense specimen shows a peak and dilation; TG1 gives the higher
 # peak tau/sigma_n, and its grid keeps most of its parallel bonds; outputs and plots exist and
-# parse. Bad input (sigma_n <= 0, a shear speed with I > 0.1, a consolidation that cannot settle in the time allowed, a specimen
-# from another box, a geogrid that does not fit) fails naming the entry and leaves nothing that
-# looks finished.
+# parse. Bad input (sigma_n <= 0, a shear speed with I > 0.1, a consolidation that cannot
+# settle in the time allowed, a specimen from another box, a geogrid that does not fit) fails
+# naming the entry and leaves nothing that looks finished.
 #   direct_shear_runs.sh INTERLOCK_EXECUTABLE REPOSITORY_ROOT
 set -u
 exe=$1
