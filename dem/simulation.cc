@@ -1153,16 +1153,20 @@ namespace interlock::dem
         viscous += diss.viscous;
       }
 
+      // The sphere's own motion, from here on in registers: after the stores of force[i] and
+      // torque[i] the compiler would reload v[i] (the arrays may alias), and a reload of the
+      // kicked velocity stored component-wise misses store forwarding (~40 % of this pass).
+      Vec3 vi = v[i], wi = omega[i];
       if (alpha > 0. && motion == SphereSet::Motion::free)
       {
         // PFC local damping (clumps: on the body, in integrate_clumps()): each component reduced by alpha |F_k| against the velocity.
         for (int c = 0; c < 3; ++c)
         {
-          const double df = alpha * std::abs(f[c]) * (v[i][c] > 0. ? 1. : (v[i][c] < 0. ? -1. : 0.));
-          const double dm = alpha * std::abs(t[c]) * (omega[i][c] > 0. ? 1. : (omega[i][c] < 0. ? -1. : 0.));
+          const double df = alpha * std::abs(f[c]) * (vi[c] > 0. ? 1. : (vi[c] < 0. ? -1. : 0.));
+          const double dm = alpha * std::abs(t[c]) * (wi[c] > 0. ? 1. : (wi[c] < 0. ? -1. : 0.));
           f[c] -= df;
           t[c] -= dm;
-          local += (df * v[i][c] + dm * omega[i][c]) * dt;
+          local += (df * vi[c] + dm * wi[c]) * dt;
         }
       }
 
@@ -1179,15 +1183,17 @@ namespace interlock::dem
         // Second half kick of this step; fused with the first half kick and the drift of the
         // next step when another step follows (same arithmetic, one pass less).
         const double h = kick == Kick::and_next_drift ? dt : 0.5 * dt;
-        v[i] += (h * inv_m[i]) * f;
-        omega[i] += (h * inv_i[i]) * t;
+        vi += (h * inv_m[i]) * f;
+        wi += (h * inv_i[i]) * t;
+        v[i]     = vi;
+        omega[i] = wi;
       }
       if (kick == Kick::and_next_drift && (motion == SphereSet::Motion::free || motion == SphereSet::Motion::fixed))
-        x[i] += dt * v[i]; // a fixed sphere moves at its prescribed velocity; on a wall, with it
+        x[i] += dt * vi; // a fixed sphere moves at its prescribed velocity; on a wall, with it
       // The speed bounds the displacement for the Verlet-skin test, and doubles as the check
       // for a non-finite state: a NaN or infinity in a force or torque reaches v or ω at once.
-      const double speed_sq = norm_square(v[i]);
-      if (!(speed_sq + norm_square(omega[i]) < std::numeric_limits<double>::max()))
+      const double speed_sq = norm_square(vi);
+      if (!(speed_sq + norm_square(wi) < std::numeric_limits<double>::max()))
         bad = std::max(bad, i);
       else
         max_speed_sq = std::max(max_speed_sq, speed_sq);
