@@ -1,6 +1,8 @@
 #include <dem/simulation.h>
 #include <dem/format.h>
 
+#include <omp.h>
+
 #include <deal.II/base/exceptions.h>
 
 #include <algorithm>
@@ -944,6 +946,22 @@ namespace interlock::dem
     return n_chosen;
   }
 
+  void Simulation::add_wall_totals(const std::uint32_t first, const std::uint32_t last)
+  {
+    for (std::uint32_t k = first; k < last; ++k)
+    {
+      Wall &w = walls_[wall_index_[k]];
+      w.force += wall_force_[k];
+      w.moment += cross(wall_point_[k] - wall_centroid_[wall_index_[k]], wall_force_[k]);
+      if (w.deformable() && norm_square(wall_force_[k]) > 0.)
+      {
+        const std::array<double, 3> weight = w.barycentric_weights(wall_point_[k]);
+        for (unsigned int j = 0; j < 3; ++j)
+          w.vertex_force[j] += weight[j] * wall_force_[k];
+      }
+    }
+  }
+
   template <typename Law>
   void Simulation::compute_forces(const std::vector<Law> &sphere_laws,
                                   const std::vector<Law> &wall_laws, const Kick kick)
@@ -1039,164 +1057,193 @@ namespace interlock::dem
       std::any_of(walls_.begin(), walls_.end(), [](const Wall &w) { return w.deformable(); });
     long         bad          = -1;
     double       max_speed_sq = 0.;
-#pragma omp parallel for schedule(static) reduction(+ : friction, viscous, local) \
-  reduction(max : bad, max_speed_sq) if (n_spheres > settings_.min_spheres_for_threads)
-    for (long i = 0; i < n_spheres; ++i)
+
+    // The walls' totals are summed at the end of this pass (see there).
+    std::vector<Vec3> &centroid = wall_centroid_;
+    centroid.resize(walls_.size());
+    for (std::size_t w = 0; w < walls_.size(); ++w)
     {
-      const SphereSet::Motion motion = spheres_.motion[i];
-      Vec3 f = motion == SphereSet::Motion::free ? spheres_.mass[i] * gravity_of[mat[i]] : Vec3{};
-      Vec3 nf;
-      for (std::uint32_t p = pair_offset[i]; p < pair_offset[i + 1]; ++p)
-        if (pair_active[p])
-        {
-          f += pair_force[p].force;
-          nf += pair_force[p].n_cross_f;
-        }
-      for (std::uint32_t k = partner_offset[i]; k < partner_offset[i + 1]; ++k)
+      walls_[w].force        = {};
+      walls_[w].moment       = {};
+      walls_[w].vertex_force = {};
+      centroid[w]            = walls_[w].centroid();
+    }
+
+#pragma omp parallel reduction(+ : friction, viscous, local) reduction(max : bad, max_speed_sq) \
+  if (n_spheres > settings_.min_spheres_for_threads)
+    {
+      // Equal contiguous ranges, as schedule(static) would give, but known to the wall sums below.
+      const long n_threads = omp_get_num_threads(), thread = omp_get_thread_num();
+      const long begin = n_spheres * thread / n_threads, end = n_spheres * (thread + 1) / n_threads;
+      for (long i = begin; i < end; ++i)
       {
-        // The 1-byte flag stays in cache; reading the 48-byte force of an open pair would not.
-        const std::uint32_t p = partner_pair[k];
-        if (!pair_active[p])
-          continue;
-        f -= pair_force[p].force;
-        nf += pair_force[p].n_cross_f;
-      }
-      Vec3 t = r[i] * nf;
-      if (has_rolling) // rolling moments: +M on the owner, −M on the partner
-      {
+        const SphereSet::Motion motion = spheres_.motion[i];
+        Vec3 f = motion == SphereSet::Motion::free ? spheres_.mass[i] * gravity_of[mat[i]] : Vec3{};
+        Vec3 nf;
         for (std::uint32_t p = pair_offset[i]; p < pair_offset[i + 1]; ++p)
           if (pair_active[p])
-            t += pair_memory[p].rolling_moment;
+          {
+            f += pair_force[p].force;
+            nf += pair_force[p].n_cross_f;
+          }
         for (std::uint32_t k = partner_offset[i]; k < partner_offset[i + 1]; ++k)
-          if (pair_active[partner_pair[k]])
-            t -= pair_memory[partner_pair[k]].rolling_moment;
-      }
-      if (has_bonds)
-        for (std::uint32_t e = bond_offset[i]; e < bond_offset[i + 1]; ++e)
         {
-          const BondLoad load = Columns<BondLoad>::load(bond_load_col, bond_load_stride, bond_entry[e] >> 1);
-          if (bond_entry[e] & 1u)
-          {
-            f -= load.force_on_a;
-            t += load.torque_on_b;
-          }
-          else
-          {
-            f += load.force_on_a;
-            t += load.torque_on_a;
-          }
+          // The 1-byte flag stays in cache; reading the 48-byte force of an open pair would not.
+          const std::uint32_t p = partner_pair[k];
+          if (!pair_active[p])
+            continue;
+          f -= pair_force[p].force;
+          nf += pair_force[p].n_cross_f;
         }
-
-      // Contacts with deformable triangles (the coupling's images of FE faces), chosen first:
-      // each touching triangle's closest point (in its face, on an edge or at a vertex),
-      // nearest first, and one is dropped when its normal lies within 30° of a nearer one's.
-      // Over an edge or corner of a flat or slightly folded surface a sphere then touches once,
-      // and continuously as it moves across (a face, the shared edge on a convex fold, the
-      // nearer face on a concave one); in a corner of the cavity (90°) it touches each face.
-      std::uint32_t face_contact[8];
-      Vec3          face_contact_point[8];
-      unsigned int  n_face_contacts = 0;
-      if (has_deformable_walls)
-        n_face_contacts = choose_face_contacts(static_cast<std::size_t>(i), face_contact, face_contact_point);
-      for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
-      {
-        const Wall &wall     = walls_[wall_index_[k]];
-        bool        touching = true;
-        Vec3        c;
-        if (!wall.deformable())
-          c = wall.closest_point(x[i]);
-        else
+        Vec3 t = r[i] * nf;
+        if (has_rolling) // rolling moments: +M on the owner, −M on the partner
         {
-          unsigned int q = 0;
-          while (q < n_face_contacts && face_contact[q] != k)
-            ++q;
-          touching = q < n_face_contacts;
-          if (touching)
-            c = face_contact_point[q]; // its closest point, from choose_face_contacts()
-          else if (norm_square(wall_force_[k]) > 0.)
-            c = wall.closest_point(x[i]); // for the contact that just opened
+          for (std::uint32_t p = pair_offset[i]; p < pair_offset[i + 1]; ++p)
+            if (pair_active[p])
+              t += pair_memory[p].rolling_moment;
+          for (std::uint32_t k = partner_offset[i]; k < partner_offset[i + 1]; ++k)
+            if (pair_active[partner_pair[k]])
+              t -= pair_memory[partner_pair[k]].rolling_moment;
+        }
+        if (has_bonds)
+          for (std::uint32_t e = bond_offset[i]; e < bond_offset[i + 1]; ++e)
+          {
+            const BondLoad load = Columns<BondLoad>::load(bond_load_col, bond_load_stride, bond_entry[e] >> 1);
+            if (bond_entry[e] & 1u)
+            {
+              f -= load.force_on_a;
+              t += load.torque_on_b;
+            }
+            else
+            {
+              f += load.force_on_a;
+              t += load.torque_on_a;
+            }
+          }
+
+        // Contacts with deformable triangles (the coupling's images of FE faces), chosen first:
+        // each touching triangle's closest point (in its face, on an edge or at a vertex),
+        // nearest first, and one is dropped when its normal lies within 30° of a nearer one's.
+        // Over an edge or corner of a flat or slightly folded surface a sphere then touches once,
+        // and continuously as it moves across (a face, the shared edge on a convex fold, the
+        // nearer face on a concave one); in a corner of the cavity (90°) it touches each face.
+        std::uint32_t face_contact[8];
+        Vec3          face_contact_point[8];
+        unsigned int  n_face_contacts = 0;
+        if (has_deformable_walls)
+          n_face_contacts = choose_face_contacts(static_cast<std::size_t>(i), face_contact, face_contact_point);
+        for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
+        {
+          const Wall &wall     = walls_[wall_index_[k]];
+          bool        touching = true;
+          Vec3        c;
+          if (!wall.deformable())
+            c = wall.closest_point(x[i]);
           else
           {
-            wall_xi_[k] = {};
+            unsigned int q = 0;
+            while (q < n_face_contacts && face_contact[q] != k)
+              ++q;
+            touching = q < n_face_contacts;
+            if (touching)
+              c = face_contact_point[q]; // its closest point, from choose_face_contacts()
+            else if (norm_square(wall_force_[k]) > 0.)
+              c = wall.closest_point(x[i]); // for the contact that just opened
+            else
+            {
+              wall_xi_[k] = {};
+              continue;
+            }
+          }
+          const Vec3   dx   = c - x[i];
+          const double d_sq = norm_square(dx);
+          if (!touching || d_sq >= r[i] * r[i] || d_sq == 0.)
+          {
+            if (norm_square(wall_force_[k]) > 0.) // the contact just opened
+            {
+              const Vec3 normal = d_sq > 0. ? (1. / std::sqrt(d_sq)) * dx : wall.unit_normal();
+              ContactDissipation diss;
+              close_contact(wall_memory_[k], wall.velocity_at(c) - v[i] - r[i] * cross(omega[i], normal), dt, diss);
+              viscous += diss.viscous;
+            }
+            wall_force_[k] = {};
+            wall_xi_[k]    = {};
             continue;
           }
+          const double d      = std::sqrt(d_sq);
+          const Vec3   normal = (1. / d) * dx;
+          const Vec3   point  = x[i] + (r[i] - 0.5 * (r[i] - d)) * normal;
+          // A deformable wall moves at the contact point as its vertices say (the same point
+          // splits the force onto them below, so its work is Σ_vertices F_k·v_k exactly).
+          const Vec3   v_c    = wall.velocity_at(point) - v[i] - r[i] * cross(omega[i], normal);
+          ContactDissipation diss;
+          const Vec3 fc = contact_force(wall_laws[mat[i]], normal, r[i] - d, r[i], inv_m[i], v_c, dt,
+                                        wall_xi_[k], wall_memory_[k], diss);
+          f += fc;
+          t += r[i] * cross(normal, fc);
+          wall_force_[k] = -fc;
+          wall_point_[k] = point;
+          friction += diss.friction;
+          viscous += diss.viscous;
         }
-        const Vec3   dx   = c - x[i];
-        const double d_sq = norm_square(dx);
-        if (!touching || d_sq >= r[i] * r[i] || d_sq == 0.)
+
+        // The sphere's own motion, from here on in registers: after the stores of force[i] and
+        // torque[i] the compiler would reload v[i] (the arrays may alias), and a reload of the
+        // kicked velocity stored component-wise misses store forwarding (~40 % of this pass).
+        Vec3 vi = v[i], wi = omega[i];
+        if (alpha > 0. && motion == SphereSet::Motion::free)
         {
-          if (norm_square(wall_force_[k]) > 0.) // the contact just opened
+          // PFC local damping (clumps: on the body, in integrate_clumps()): each component reduced by alpha |F_k| against the velocity.
+          for (int c = 0; c < 3; ++c)
           {
-            const Vec3 normal = d_sq > 0. ? (1. / std::sqrt(d_sq)) * dx : wall.unit_normal();
-            ContactDissipation diss;
-            close_contact(wall_memory_[k], wall.velocity_at(c) - v[i] - r[i] * cross(omega[i], normal), dt, diss);
-            viscous += diss.viscous;
+            const double df = alpha * std::abs(f[c]) * (vi[c] > 0. ? 1. : (vi[c] < 0. ? -1. : 0.));
+            const double dm = alpha * std::abs(t[c]) * (wi[c] > 0. ? 1. : (wi[c] < 0. ? -1. : 0.));
+            f[c] -= df;
+            t[c] -= dm;
+            local += (df * vi[c] + dm * wi[c]) * dt;
           }
-          wall_force_[k] = {};
-          wall_xi_[k]    = {};
-          continue;
         }
-        const double d      = std::sqrt(d_sq);
-        const Vec3   normal = (1. / d) * dx;
-        const Vec3   point  = x[i] + (r[i] - 0.5 * (r[i] - d)) * normal;
-        // A deformable wall moves at the contact point as its vertices say (the same point
-        // splits the force onto them below, so its work is Σ_vertices F_k·v_k exactly).
-        const Vec3   v_c    = wall.velocity_at(point) - v[i] - r[i] * cross(omega[i], normal);
-        ContactDissipation diss;
-        const Vec3 fc = contact_force(wall_laws[mat[i]], normal, r[i] - d, r[i], inv_m[i], v_c, dt,
-                                      wall_xi_[k], wall_memory_[k], diss);
-        f += fc;
-        t += r[i] * cross(normal, fc);
-        wall_force_[k] = -fc;
-        wall_point_[k] = point;
-        friction += diss.friction;
-        viscous += diss.viscous;
-      }
 
-      // The sphere's own motion, from here on in registers: after the stores of force[i] and
-      // torque[i] the compiler would reload v[i] (the arrays may alias), and a reload of the
-      // kicked velocity stored component-wise misses store forwarding (~40 % of this pass).
-      Vec3 vi = v[i], wi = omega[i];
-      if (alpha > 0. && motion == SphereSet::Motion::free)
-      {
-        // PFC local damping (clumps: on the body, in integrate_clumps()): each component reduced by alpha |F_k| against the velocity.
-        for (int c = 0; c < 3; ++c)
+        if (kick != Kick::and_next_drift || motion != SphereSet::Motion::free)
         {
-          const double df = alpha * std::abs(f[c]) * (vi[c] > 0. ? 1. : (vi[c] < 0. ? -1. : 0.));
-          const double dm = alpha * std::abs(t[c]) * (wi[c] > 0. ? 1. : (wi[c] < 0. ? -1. : 0.));
-          f[c] -= df;
-          t[c] -= dm;
-          local += (df * vi[c] + dm * wi[c]) * dt;
+          // Fused steps need not store the total: only the state between calls of run_steps()
+          // is observed (saves 48 bytes a sphere a step); clumps reduce their members' totals,
+          // and a fixed sphere's total is its reaction (and its work on the system).
+          force[i]  = f;
+          torque[i] = t;
         }
+        if (kick != Kick::none && motion == SphereSet::Motion::free)
+        {
+          // Second half kick of this step; fused with the first half kick and the drift of the
+          // next step when another step follows (same arithmetic, one pass less).
+          const double h = kick == Kick::and_next_drift ? dt : 0.5 * dt;
+          vi += (h * inv_m[i]) * f;
+          wi += (h * inv_i[i]) * t;
+          v[i]     = vi;
+          omega[i] = wi;
+        }
+        if (kick == Kick::and_next_drift && (motion == SphereSet::Motion::free || motion == SphereSet::Motion::fixed))
+          x[i] += dt * vi; // a fixed sphere moves at its prescribed velocity; on a wall, with it
+        // The speed bounds the displacement for the Verlet-skin test, and doubles as the check
+        // for a non-finite state: a NaN or infinity in a force or torque reaches v or ω at once.
+        const double speed_sq = norm_square(vi);
+        if (!(speed_sq + norm_square(wi) < std::numeric_limits<double>::max()))
+          bad = std::max(bad, i);
+        else
+          max_speed_sq = std::max(max_speed_sq, speed_sq);
       }
 
-      if (kick != Kick::and_next_drift || motion != SphereSet::Motion::free)
+      // Wall totals: each thread adds its spheres' wall contacts, one thread after the other, so
+      // the sum runs in entry order exactly as a serial loop (bitwise the same on any number of
+      // threads), and each thread reads the entries it has just written. A serial loop after the
+      // pass read the other thread's entries out of its cache: 12 % of the dense box's 2-thread
+      // run time, all of it spent by one thread.
+#pragma omp for ordered schedule(static, 1)
+      for (long q = 0; q < n_threads; ++q)
       {
-        // Fused steps need not store the total: only the state between calls of run_steps()
-        // is observed (saves 48 bytes a sphere a step); clumps reduce their members' totals,
-        // and a fixed sphere's total is its reaction (and its work on the system).
-        force[i]  = f;
-        torque[i] = t;
+#pragma omp ordered
+        add_wall_totals(wall_offset_[begin], wall_offset_[end]);
       }
-      if (kick != Kick::none && motion == SphereSet::Motion::free)
-      {
-        // Second half kick of this step; fused with the first half kick and the drift of the
-        // next step when another step follows (same arithmetic, one pass less).
-        const double h = kick == Kick::and_next_drift ? dt : 0.5 * dt;
-        vi += (h * inv_m[i]) * f;
-        wi += (h * inv_i[i]) * t;
-        v[i]     = vi;
-        omega[i] = wi;
-      }
-      if (kick == Kick::and_next_drift && (motion == SphereSet::Motion::free || motion == SphereSet::Motion::fixed))
-        x[i] += dt * vi; // a fixed sphere moves at its prescribed velocity; on a wall, with it
-      // The speed bounds the displacement for the Verlet-skin test, and doubles as the check
-      // for a non-finite state: a NaN or infinity in a force or torque reaches v or ω at once.
-      const double speed_sq = norm_square(vi);
-      if (!(speed_sq + norm_square(wi) < std::numeric_limits<double>::max()))
-        bad = std::max(bad, i);
-      else
-        max_speed_sq = std::max(max_speed_sq, speed_sq);
     }
     if (kick == Kick::and_next_drift)
       displacement_bound_ += std::sqrt(max_speed_sq) * dt;
@@ -1215,28 +1262,6 @@ namespace interlock::dem
     if (clumps_.size() > 0)
       integrate_clumps(kick);
 
-    // Wall totals in a fixed order (deterministic).
-    std::vector<Vec3> &centroid = wall_centroid_;
-    centroid.resize(walls_.size());
-    for (std::size_t w = 0; w < walls_.size(); ++w)
-    {
-      walls_[w].force        = {};
-      walls_[w].moment       = {};
-      walls_[w].vertex_force = {};
-      centroid[w]            = walls_[w].centroid();
-    }
-    for (std::size_t k = 0; k < wall_index_.size(); ++k)
-    {
-      Wall &w = walls_[wall_index_[k]];
-      w.force += wall_force_[k];
-      w.moment += cross(wall_point_[k] - centroid[wall_index_[k]], wall_force_[k]);
-      if (w.deformable() && norm_square(wall_force_[k]) > 0.)
-      {
-        const std::array<double, 3> weight = w.barycentric_weights(wall_point_[k]);
-        for (unsigned int j = 0; j < 3; ++j)
-          w.vertex_force[j] += weight[j] * wall_force_[k];
-      }
-    }
     for (const auto &[i, w] : attached_) // what the clamps hold
     {
       walls_[w].force += force[i];

@@ -303,6 +303,8 @@ namespace interlock::dem
     template <typename Law>
     void compute_forces(const std::vector<Law> &sphere_laws, const std::vector<Law> &wall_laws,
                         Kick kick);
+    /** Add the wall contact entries [@p first, @p last) to their walls' totals, in order. */
+    void add_wall_totals(std::uint32_t first, std::uint32_t last);
 
     void rebuild_neighbor_lists();
     /** Rows of the bonds per sphere (bond_offset_, bond_entry_) from the bond set. */
