@@ -58,6 +58,7 @@ int main(int argc, char **argv)
     std::cout << "spheres " << sim->spheres().size() << " threads " << threads << " timed_steps " << timed
               << " seconds " << seconds << " ns_per_particle_step " << 1e9 * seconds / (n * timed)
               << " rebuilds " << sim->n_neighbor_rebuilds() << " pairs " << sim->n_candidate_pairs()
+              << " contacts " << sim->contacts().size()
               << " bytes_per_sphere_arrays " << sim->memory_consumption() / n
               << " bytes_per_sphere_rss " << 1024. * rss_kb / n
               << " kinetic_J " << sim->energies().kinetic() << '\n';

@@ -963,6 +963,87 @@ namespace interlock::dem
   }
 
   template <typename Law>
+  Simulation::SphereLoad Simulation::add_wall_contacts(const std::size_t i, const std::vector<Law> &wall_laws,
+                                                       const bool has_deformable_walls, SphereLoad load)
+  {
+    Vec3   &f = load.force, &t = load.torque;
+    double &friction = load.friction, &viscous = load.viscous;
+    const double        dt    = settings_.time_step;
+    const Vec3         *x     = spheres_.position.data();
+    const Vec3         *v     = spheres_.velocity.data();
+    const Vec3         *omega = spheres_.angular_velocity.data();
+    const double       *r     = spheres_.radius.data();
+    const double       *inv_m = spheres_.inv_mass.data();
+    const std::uint8_t *mat   = spheres_.material.data();
+    std::uint32_t       face_contact[8];
+    Vec3                face_contact_point[8];
+    // Contacts with deformable triangles (the coupling's images of FE faces), chosen first:
+    // each touching triangle's closest point (in its face, on an edge or at a vertex),
+    // nearest first, and one is dropped when its normal lies within 30° of a nearer one's.
+    // Over an edge or corner of a flat or slightly folded surface a sphere then touches once,
+    // and continuously as it moves across (a face, the shared edge on a convex fold, the
+    // nearer face on a concave one); in a corner of the cavity (90°) it touches each face.
+    unsigned int n_face_contacts = 0;
+    if (has_deformable_walls)
+      n_face_contacts = choose_face_contacts(i, face_contact, face_contact_point);
+    for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
+    {
+      const Wall &wall     = walls_[wall_index_[k]];
+      bool        touching = true;
+      Vec3        c;
+      if (!wall.deformable())
+        c = wall.closest_point(x[i]);
+      else
+      {
+        unsigned int q = 0;
+        while (q < n_face_contacts && face_contact[q] != k)
+          ++q;
+        touching = q < n_face_contacts;
+        if (touching)
+          c = face_contact_point[q]; // its closest point, from choose_face_contacts()
+        else if (norm_square(wall_force_[k]) > 0.)
+          c = wall.closest_point(x[i]); // for the contact that just opened
+        else
+        {
+          wall_xi_[k] = {};
+          continue;
+        }
+      }
+      const Vec3   dx   = c - x[i];
+      const double d_sq = norm_square(dx);
+      if (!touching || d_sq >= r[i] * r[i] || d_sq == 0.)
+      {
+        if (norm_square(wall_force_[k]) > 0.) // the contact just opened
+        {
+          const Vec3 normal = d_sq > 0. ? (1. / std::sqrt(d_sq)) * dx : wall.unit_normal();
+          ContactDissipation diss;
+          close_contact(wall_memory_[k], wall.velocity_at(c) - v[i] - r[i] * cross(omega[i], normal), dt, diss);
+          viscous += diss.viscous;
+        }
+        wall_force_[k] = {};
+        wall_xi_[k]    = {};
+        continue;
+      }
+      const double d      = std::sqrt(d_sq);
+      const Vec3   normal = (1. / d) * dx;
+      const Vec3   point  = x[i] + (r[i] - 0.5 * (r[i] - d)) * normal;
+      // A deformable wall moves at the contact point as its vertices say (the same point
+      // splits the force onto them below, so its work is Σ_vertices F_k·v_k exactly).
+      const Vec3   v_c    = wall.velocity_at(point) - v[i] - r[i] * cross(omega[i], normal);
+      ContactDissipation diss;
+      const Vec3 fc = contact_force(wall_laws[mat[i]], normal, r[i] - d, r[i], inv_m[i], v_c, dt,
+                                    wall_xi_[k], wall_memory_[k], diss);
+      f += fc;
+      t += r[i] * cross(normal, fc);
+      wall_force_[k] = -fc;
+      wall_point_[k] = point;
+      friction += diss.friction;
+      viscous += diss.viscous;
+    }
+    return load;
+  }
+
+  template <typename Law>
   void Simulation::compute_forces(const std::vector<Law> &sphere_laws,
                                   const std::vector<Law> &wall_laws, const Kick kick)
   {
@@ -1121,70 +1202,15 @@ namespace interlock::dem
             }
           }
 
-        // Contacts with deformable triangles (the coupling's images of FE faces), chosen first:
-        // each touching triangle's closest point (in its face, on an edge or at a vertex),
-        // nearest first, and one is dropped when its normal lies within 30° of a nearer one's.
-        // Over an edge or corner of a flat or slightly folded surface a sphere then touches once,
-        // and continuously as it moves across (a face, the shared edge on a convex fold, the
-        // nearer face on a concave one); in a corner of the cavity (90°) it touches each face.
-        std::uint32_t face_contact[8];
-        Vec3          face_contact_point[8];
-        unsigned int  n_face_contacts = 0;
-        if (has_deformable_walls)
-          n_face_contacts = choose_face_contacts(static_cast<std::size_t>(i), face_contact, face_contact_point);
-        for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
+        if (wall_offset_[i] < wall_offset_[i + 1])
         {
-          const Wall &wall     = walls_[wall_index_[k]];
-          bool        touching = true;
-          Vec3        c;
-          if (!wall.deformable())
-            c = wall.closest_point(x[i]);
-          else
-          {
-            unsigned int q = 0;
-            while (q < n_face_contacts && face_contact[q] != k)
-              ++q;
-            touching = q < n_face_contacts;
-            if (touching)
-              c = face_contact_point[q]; // its closest point, from choose_face_contacts()
-            else if (norm_square(wall_force_[k]) > 0.)
-              c = wall.closest_point(x[i]); // for the contact that just opened
-            else
-            {
-              wall_xi_[k] = {};
-              continue;
-            }
-          }
-          const Vec3   dx   = c - x[i];
-          const double d_sq = norm_square(dx);
-          if (!touching || d_sq >= r[i] * r[i] || d_sq == 0.)
-          {
-            if (norm_square(wall_force_[k]) > 0.) // the contact just opened
-            {
-              const Vec3 normal = d_sq > 0. ? (1. / std::sqrt(d_sq)) * dx : wall.unit_normal();
-              ContactDissipation diss;
-              close_contact(wall_memory_[k], wall.velocity_at(c) - v[i] - r[i] * cross(omega[i], normal), dt, diss);
-              viscous += diss.viscous;
-            }
-            wall_force_[k] = {};
-            wall_xi_[k]    = {};
-            continue;
-          }
-          const double d      = std::sqrt(d_sq);
-          const Vec3   normal = (1. / d) * dx;
-          const Vec3   point  = x[i] + (r[i] - 0.5 * (r[i] - d)) * normal;
-          // A deformable wall moves at the contact point as its vertices say (the same point
-          // splits the force onto them below, so its work is Σ_vertices F_k·v_k exactly).
-          const Vec3   v_c    = wall.velocity_at(point) - v[i] - r[i] * cross(omega[i], normal);
-          ContactDissipation diss;
-          const Vec3 fc = contact_force(wall_laws[mat[i]], normal, r[i] - d, r[i], inv_m[i], v_c, dt,
-                                        wall_xi_[k], wall_memory_[k], diss);
-          f += fc;
-          t += r[i] * cross(normal, fc);
-          wall_force_[k] = -fc;
-          wall_point_[k] = point;
-          friction += diss.friction;
-          viscous += diss.viscous;
+          // By value and back: passed by reference, f and t would live in memory for the whole loop.
+          const SphereLoad load =
+            add_wall_contacts(static_cast<std::size_t>(i), wall_laws, has_deformable_walls, {f, t, friction, viscous});
+          f        = load.force;
+          t        = load.torque;
+          friction = load.friction;
+          viscous  = load.viscous;
         }
 
         // The sphere's own motion, from here on in registers: after the stores of force[i] and
@@ -1229,8 +1255,7 @@ namespace interlock::dem
         const double speed_sq = norm_square(vi);
         if (!(speed_sq + norm_square(wi) < std::numeric_limits<double>::max()))
           bad = std::max(bad, i);
-        else
-          max_speed_sq = std::max(max_speed_sq, speed_sq);
+        max_speed_sq = std::max(max_speed_sq, speed_sq); // a NaN leaves it as it is
       }
 
       // Wall totals: each thread adds its spheres' wall contacts, one thread after the other, so

@@ -303,6 +303,20 @@ namespace interlock::dem
     template <typename Law>
     void compute_forces(const std::vector<Law> &sphere_laws, const std::vector<Law> &wall_laws,
                         Kick kick);
+    /**
+     * The contacts of sphere @p i with its candidate walls (pass 2 of compute_forces()): their
+     * forces, moments and dissipation added to @p load, each wall entry's force and contact point
+     * stored for the wall totals. Out of line, so that the pass's loop over spheres, most of
+     * which touch no wall, keeps its pointers in registers.
+     */
+    struct SphereLoad
+    {
+      Vec3   force, torque;
+      double friction, viscous; ///< the dissipation sums of the pass
+    };
+    template <typename Law>
+    [[gnu::noinline]] SphereLoad add_wall_contacts(std::size_t i, const std::vector<Law> &wall_laws,
+                                                   bool has_deformable_walls, SphereLoad load);
     /** Add the wall contact entries [@p first, @p last) to their walls' totals, in order. */
     void add_wall_totals(std::uint32_t first, std::uint32_t last);
 
