@@ -1071,6 +1071,10 @@ namespace interlock::dem
     const std::uint32_t *__restrict partner_offset = partner_offset_.data();
     const std::uint32_t *__restrict partner_pair   = partner_pair_.data();
 
+    if (in_contact_.size() != spheres_.size())
+      in_contact_.assign(spheres_.size(), 0);
+    std::uint8_t *in_contact = in_contact_.data();
+
     double friction = 0., viscous = 0., local = 0.;
 
     // Pass 1, per owner sphere: the forces of its pairs (rows are contiguous), stored per pair.
@@ -1111,6 +1115,9 @@ namespace interlock::dem
           rolling_moment(law, normal, cut - d, ri * r[j] / cut, omega[i] - omega[j], dt, pair_memory[p], diss);
         pair_force[p]  = {f, cross(normal, f)};
         pair_active[p] = 1;
+        // j may belong to another thread's range: relaxed atomic stores (plain moves on x86).
+        __atomic_store_n(&in_contact[i], std::uint8_t{1}, __ATOMIC_RELAXED);
+        __atomic_store_n(&in_contact[j], std::uint8_t{1}, __ATOMIC_RELAXED);
         friction += diss.friction;
         viscous += diss.viscous;
       }
@@ -1160,24 +1167,29 @@ namespace interlock::dem
       {
         const SphereSet::Motion motion = spheres_.motion[i];
         Vec3 f = motion == SphereSet::Motion::free ? spheres_.mass[i] * gravity_of[mat[i]] : Vec3{};
-        Vec3 nf;
-        for (std::uint32_t p = pair_offset[i]; p < pair_offset[i + 1]; ++p)
-          if (pair_active[p])
+        Vec3       nf;
+        const bool touches = in_contact[i] != 0; // most candidates in a Verlet list do not
+        if (touches)
+        {
+          for (std::uint32_t p = pair_offset[i]; p < pair_offset[i + 1]; ++p)
+            if (pair_active[p])
+            {
+              f += pair_force[p].force;
+              nf += pair_force[p].n_cross_f;
+            }
+          for (std::uint32_t k = partner_offset[i]; k < partner_offset[i + 1]; ++k)
           {
-            f += pair_force[p].force;
+            // The 1-byte flag stays in cache; reading the 48-byte force of an open pair would not.
+            const std::uint32_t p = partner_pair[k];
+            if (!pair_active[p])
+              continue;
+            f -= pair_force[p].force;
             nf += pair_force[p].n_cross_f;
           }
-        for (std::uint32_t k = partner_offset[i]; k < partner_offset[i + 1]; ++k)
-        {
-          // The 1-byte flag stays in cache; reading the 48-byte force of an open pair would not.
-          const std::uint32_t p = partner_pair[k];
-          if (!pair_active[p])
-            continue;
-          f -= pair_force[p].force;
-          nf += pair_force[p].n_cross_f;
+          in_contact[i] = 0;
         }
         Vec3 t = r[i] * nf;
-        if (has_rolling) // rolling moments: +M on the owner, −M on the partner
+        if (has_rolling && touches) // rolling moments: +M on the owner, −M on the partner
         {
           for (std::uint32_t p = pair_offset[i]; p < pair_offset[i + 1]; ++p)
             if (pair_active[p])

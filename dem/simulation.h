@@ -370,6 +370,9 @@ namespace interlock::dem
     std::vector<Vec3>          pair_xi_;
     std::vector<PairForce>     pair_force_;   ///< valid where pair_active_
     std::vector<std::uint8_t>  pair_active_;  ///< 1 while the pair is in contact
+    /// per sphere: 1 if one of its pairs touches in this step (set in pass 1 of compute_forces(),
+    /// read and cleared in pass 2, which then skips the sphere's pair rows when 0)
+    std::vector<std::uint8_t>  in_contact_;
     std::vector<ContactMemory> pair_memory_;
     // The same pairs seen from the partner: pairs in which sphere j is the second.
     std::vector<std::uint32_t> partner_offset_, partner_pair_;
