@@ -1560,10 +1560,14 @@ namespace interlock::dem
 
   std::size_t Simulation::memory_consumption() const
   {
-    const std::size_t pairs = pair_partner_.capacity() * (3 * sizeof(std::uint32_t) + sizeof(Vec3) + sizeof(PairForce));
+    // Per pair: partner, partner entry and its pair index, spring, force, memory, active flag.
+    const std::size_t pairs = pair_partner_.capacity() * (3 * sizeof(std::uint32_t) + sizeof(Vec3) + sizeof(PairForce) +
+                                                          sizeof(ContactMemory) + sizeof(std::uint8_t));
     const std::size_t rows  = (pair_offset_.capacity() + partner_offset_.capacity() + wall_offset_.capacity()) *
-                             sizeof(std::uint32_t);
-    const std::size_t walls = wall_index_.capacity() * (sizeof(std::uint32_t) + 3 * sizeof(Vec3));
+                               sizeof(std::uint32_t) +
+                             in_contact_.capacity();
+    const std::size_t walls =
+      wall_index_.capacity() * (sizeof(std::uint32_t) + 3 * sizeof(Vec3) + sizeof(ContactMemory));
     return spheres_.memory_consumption() + clumps_.memory_consumption() + bonds_.memory_consumption() +
            pairs + rows + walls;
   }
