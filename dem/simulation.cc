@@ -17,6 +17,29 @@ namespace interlock::dem
 {
   using dealii::ExcMessage;
 
+  namespace
+  {
+    /**
+     * PFC local damping of a sphere or a clump: each component of @p force and @p torque is
+     * reduced by alpha |F_k| against the velocity (spin) component. Returns the energy it
+     * removes over the step @p dt (J).
+     */
+    inline double apply_local_damping(const double alpha, const Vec3 &velocity, const Vec3 &spin, Vec3 &force,
+                                      Vec3 &torque, const double dt)
+    {
+      double removed = 0.;
+      for (int k = 0; k < 3; ++k)
+      {
+        const double df = alpha * std::abs(force[k]) * (velocity[k] > 0. ? 1. : (velocity[k] < 0. ? -1. : 0.));
+        const double dm = alpha * std::abs(torque[k]) * (spin[k] > 0. ? 1. : (spin[k] < 0. ? -1. : 0.));
+        force[k] -= df;
+        torque[k] -= dm;
+        removed += (df * velocity[k] + dm * spin[k]) * dt;
+      }
+      return removed;
+    }
+  } // namespace
+
   Simulation::Simulation(const ContactModel &contacts, const SimulationSettings &settings)
     : contacts_(contacts)
     , settings_(settings)
@@ -633,17 +656,7 @@ namespace interlock::dem
         t += spheres_.torque[i] + cross(spheres_.position[i] - X, spheres_.force[i]);
       }
       if (alpha > 0.)
-      {
-        const Vec3 v = clumps_.velocity[c], omega = clumps_.angular_velocity(c);
-        for (int k = 0; k < 3; ++k)
-        {
-          const double df = alpha * std::abs(f[k]) * (v[k] > 0. ? 1. : (v[k] < 0. ? -1. : 0.));
-          const double dm = alpha * std::abs(t[k]) * (omega[k] > 0. ? 1. : (omega[k] < 0. ? -1. : 0.));
-          f[k] -= df;
-          t[k] -= dm;
-          local += (df * v[k] + dm * omega[k]) * dt;
-        }
-      }
+        local += apply_local_damping(alpha, clumps_.velocity[c], clumps_.angular_velocity(c), f, t, dt);
       clumps_.force[c]  = f;
       clumps_.torque[c] = t;
       if (kick == Kick::none)
@@ -1229,18 +1242,8 @@ namespace interlock::dem
         // torque[i] the compiler would reload v[i] (the arrays may alias), and a reload of the
         // kicked velocity stored component-wise misses store forwarding (~40 % of this pass).
         Vec3 vi = v[i], wi = omega[i];
-        if (alpha > 0. && motion == SphereSet::Motion::free)
-        {
-          // PFC local damping (clumps: on the body, in integrate_clumps()): each component reduced by alpha |F_k| against the velocity.
-          for (int c = 0; c < 3; ++c)
-          {
-            const double df = alpha * std::abs(f[c]) * (vi[c] > 0. ? 1. : (vi[c] < 0. ? -1. : 0.));
-            const double dm = alpha * std::abs(t[c]) * (wi[c] > 0. ? 1. : (wi[c] < 0. ? -1. : 0.));
-            f[c] -= df;
-            t[c] -= dm;
-            local += (df * vi[c] + dm * wi[c]) * dt;
-          }
-        }
+        if (alpha > 0. && motion == SphereSet::Motion::free) // clumps: on the body, in integrate_clumps()
+          local += apply_local_damping(alpha, vi, wi, f, t, dt);
 
         if (kick != Kick::and_next_drift || motion != SphereSet::Motion::free)
         {
