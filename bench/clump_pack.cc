@@ -164,7 +164,8 @@ int main(int argc, char **argv)
     std::cout << "mode " << mode << " threads " << threads << " bodies " << n_bodies << " spheres " << n_spheres
               << " dt " << dt << " timed_steps " << timed << " seconds " << seconds << " ns_per_sphere_step "
               << 1e9 * seconds / (n_spheres * timed) << " ns_per_body_step " << 1e9 * seconds / (n_bodies * timed)
-              << " contacts_per_sphere " << active / n_spheres << " rebuilds_in_window " << rebuilds
+              << " contacts_per_sphere " << active / n_spheres << " candidates_per_sphere "
+              << static_cast<double>(sim->n_candidate_pairs()) / n_spheres << " rebuilds_in_window " << rebuilds
               << " bytes_per_sphere "
               << sim->memory_consumption() / n_spheres << '\n';
   }

@@ -13,6 +13,7 @@ add_library(interlock_dem STATIC
   run_directory.cc
   simulation.cc
   bond_pass.cc
+  clump_pass.cc
   sphere_set.cc
   checkpoint.cc
   bond_statistics.cc
@@ -32,5 +33,6 @@ target_include_directories(interlock_dem PUBLIC ${PROJECT_SOURCE_DIR})
 include(shape/sources.cmake)
 target_link_libraries(interlock_dem OpenMP::OpenMP_CXX Eigen3::Eigen)
 interlock_setup_target(interlock_dem)
-# The bond pass vectorises only without the errno branch of std::sqrt (see bond_pass.cc).
-set_source_files_properties(bond_pass.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# The bond pass and the clumps' rotations vectorise only without the errno branch of std::sqrt
+# (see bond_pass.cc, clump_pass.cc).
+set_source_files_properties(bond_pass.cc clump_pass.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -414,6 +414,7 @@ namespace interlock::dem
     f.read("clumps/torque", c.torque);
     f.read("clumps/member_offset", c.member_offset);
     f.read("clumps/member", c.member);
+    c.members_consecutive = false; // until the next rebuild looks
 
     std::vector<std::uint32_t> shape_offset;
     std::vector<Vec3>          member_offset, principal, centroid;

@@ -35,6 +35,18 @@ namespace interlock::dem
     std::vector<Vec3>          torque;             ///< N m about the centre of mass
     std::vector<std::uint32_t> member_offset{0};   ///< rows into member
     std::vector<std::uint32_t> member;             ///< local sphere indices
+    /** Whether each clump's members are consecutive spheres, in row order (as add_clump() and
+     * the locality sort leave them); find_consecutive() sets it after the rows change. */
+    bool members_consecutive = false;
+
+    /** Sets members_consecutive from the member rows. */
+    void find_consecutive()
+    {
+      members_consecutive = true;
+      for (std::size_t c = 0; c < size(); ++c)
+        for (std::uint32_t m = member_offset[c] + 1; m < member_offset[c + 1]; ++m)
+          members_consecutive = members_consecutive && member[m] == member[m - 1] + 1;
+    }
 
     std::size_t size() const { return mass.size(); }
 
@@ -76,28 +88,48 @@ namespace interlock::dem
   namespace internal
   {
     /**
+     * sin x and cos x for |x| < 0.05 by Taylor polynomials, to round-off (the first omitted
+     * terms, x¹¹/11! and x¹⁰/10!, are below 1e-19), at a fraction of the cost of libm.
+     * Multiplications by the reciprocals, folded at compile time: a division by a constant
+     * stays a division (about 13 cycles, in the chain) unless it is written this way.
+     */
+    inline void small_sin_cos(const double x, double &s, double &c)
+    {
+      const double x2 = x * x;
+      s = x * (1. - x2 * (1. / 6.) * (1. - x2 * (1. / 20.) * (1. - x2 * (1. / 42.) * (1. - x2 * (1. / 72.)))));
+      c = 1. - x2 * 0.5 * (1. - x2 * (1. / 12.) * (1. - x2 * (1. / 30.) * (1. - x2 * (1. / 56.))));
+    }
+
+    /** Below this |x| a turn takes small_sin_cos(); above, libm. */
+    constexpr double small_turn = 0.05;
+
+    /**
      * One exact rotation of a free body about its body axis K by φ = 2x, x = τ L_K / (2 I_K):
      * q ← q (cos x, sin x e_K), and the body-frame components of the fixed vector L by −φ. One
-     * sine and cosine of x serve both (cos φ = c² − s², sin φ = 2 s c); for the small angles of
-     * a time step a Taylor polynomial gives them to round-off (the first omitted terms, x¹¹/11!
-     * and x¹⁰/10!, are below 1e-19 for x < 0.05) at a fraction of the cost of libm.
+     * sine and cosine of x serve both (cos φ = c² − s², sin φ = 2 s c).
+     *
+     * With @p Libm false the turn always takes the polynomial and ORs into @p large whether
+     * |x| was too big for it (or not a number): the branch-free form that vectorises across
+     * bodies (free_rotations()), whose caller redoes such bodies with the libm form.
      */
-    template <int K>
-    inline void body_axis_turn(Quaternion &p, Vec3 &lb, const double x)
+    template <int K, bool Libm>
+    inline void body_axis_turn(Quaternion &p, Vec3 &lb, const double x, int &large)
     {
       double s, c;
-      if (std::abs(x) < 0.05)
+      if constexpr (Libm)
       {
-        // Multiplications by the reciprocals, folded at compile time: a division by a constant
-        // stays a division (about 13 cycles, in the chain) unless it is written this way.
-        const double x2 = x * x;
-        s = x * (1. - x2 * (1. / 6.) * (1. - x2 * (1. / 20.) * (1. - x2 * (1. / 42.) * (1. - x2 * (1. / 72.)))));
-        c = 1. - x2 * 0.5 * (1. - x2 * (1. / 12.) * (1. - x2 * (1. / 30.) * (1. - x2 * (1. / 56.))));
+        if (std::abs(x) < small_turn)
+          small_sin_cos(x, s, c);
+        else
+        {
+          s = std::sin(x);
+          c = std::cos(x);
+        }
       }
       else
       {
-        s = std::sin(x);
-        c = std::cos(x);
+        small_sin_cos(x, s, c);
+        large |= !(std::abs(x) < small_turn);
       }
       const double     cos_phi = c * c - s * s, sin_phi = 2. * s * c;
       const Quaternion o       = p;
@@ -123,6 +155,23 @@ namespace interlock::dem
         p    = {c * o.w - s * o.z, c * o.x + s * o.y, c * o.y - s * o.x, c * o.z + s * o.w};
       }
     }
+
+    /** free_rotation() with the turns of body_axis_turn<K, Libm>. */
+    template <bool Libm>
+    inline Quaternion no_squish(const Quaternion &q, const Vec3 &l, const Vec3 &inertia, const double dt,
+                                int &large)
+    {
+      Vec3       lb = RotationMatrix(q).apply_transpose(l);
+      Quaternion p  = q;
+      // The turns depend on each other; the three divisions up front stay out of that chain.
+      const double h0 = 0.5 / inertia.x, h1 = 0.5 / inertia.y, h2 = 0.5 / inertia.z;
+      body_axis_turn<2, Libm>(p, lb, 0.5 * dt * h2 * lb.z, large);
+      body_axis_turn<1, Libm>(p, lb, 0.5 * dt * h1 * lb.y, large);
+      body_axis_turn<0, Libm>(p, lb, dt * h0 * lb.x, large);
+      body_axis_turn<1, Libm>(p, lb, 0.5 * dt * h1 * lb.y, large);
+      body_axis_turn<2, Libm>(p, lb, 0.5 * dt * h2 * lb.z, large);
+      return p.normalized();
+    }
   } // namespace internal
 
   /**
@@ -133,20 +182,19 @@ namespace interlock::dem
    * O((ω dt)²), and never drifts. The world-frame angular momentum @p l is not touched, so it
    * is conserved exactly. Returns the new orientation.
    */
-  inline Quaternion free_rotation(const Quaternion &q, const Vec3 &l, const Vec3 &inertia,
-                                  const double dt)
+  inline Quaternion free_rotation(const Quaternion &q, const Vec3 &l, const Vec3 &inertia, const double dt)
   {
-    Vec3       lb = RotationMatrix(q).apply_transpose(l);
-    Quaternion p  = q;
-    // The turns depend on each other; the three divisions up front stay out of that chain.
-    const double h0 = 0.5 / inertia.x, h1 = 0.5 / inertia.y, h2 = 0.5 / inertia.z;
-    internal::body_axis_turn<2>(p, lb, 0.5 * dt * h2 * lb.z);
-    internal::body_axis_turn<1>(p, lb, 0.5 * dt * h1 * lb.y);
-    internal::body_axis_turn<0>(p, lb, dt * h0 * lb.x);
-    internal::body_axis_turn<1>(p, lb, 0.5 * dt * h1 * lb.y);
-    internal::body_axis_turn<2>(p, lb, 0.5 * dt * h2 * lb.z);
-    return p.normalized();
+    int unused = 0;
+    return internal::no_squish<true>(q, l, inertia, dt, unused);
   }
+
+  /**
+   * free_rotation() of clumps [@p begin, @p end) of @p clumps, in place: bitwise the same
+   * orientations, computed eight bodies at a time across SIMD lanes (dem/clump_pass.cc). One
+   * body's five turns are a dependent chain of about 150 operations; side by side, eight chains
+   * cost little more than one.
+   */
+  void free_rotations(ClumpSet &clumps, std::size_t begin, std::size_t end, double dt);
 } // namespace interlock::dem
 
 #endif

@@ -569,7 +569,7 @@ namespace interlock::dem
       clumps_.member.push_back(static_cast<std::uint32_t>(i));
     }
     clumps_.member_offset.push_back(static_cast<std::uint32_t>(clumps_.member.size()));
-    place_members(c, true);
+    place_members(c, c + 1, true);
     return c;
   }
 
@@ -609,32 +609,6 @@ namespace interlock::dem
         clumps_.member[fill[spheres_.clump[i]]++] = static_cast<std::uint32_t>(i);
   }
 
-  double Simulation::place_members(const std::size_t c, const bool move)
-  {
-    // The members' displacement over the step is bounded without reading their old
-    // positions: |ΔX| + Δθ ρ, ρ the bounding radius and Δθ ≤ Σ_k |L_k|/I_k Δt ≤ √3 |L|/I_min Δt
-    // the angle of the NO_SQUISH turns (|L| is fixed during the drift).
-    const RotationMatrix r(clumps_.orientation[c]);
-    const Vec3           X  = clumps_.position[c];
-    const Vec3          &I  = clumps_.principal_inertia[c];
-    const Vec3           lb = r.apply_transpose(clumps_.angular_momentum[c]);
-    const Vec3           omega = r.apply({lb.x / I.x, lb.y / I.y, lb.z / I.z});
-    for (std::uint32_t m = clumps_.member_offset[c]; m < clumps_.member_offset[c + 1]; ++m)
-    {
-      const std::uint32_t i = clumps_.member[m];
-      if (move)
-        spheres_.position[i] = X + r.apply(spheres_.body_offset[i]);
-      spheres_.velocity[i]         = clumps_.velocity[c] + cross(omega, spheres_.position[i] - X);
-      spheres_.angular_velocity[i] = omega;
-    }
-    if (!move)
-      return 0.;
-    const double dt = settings_.time_step;
-    return (norm(clumps_.velocity[c]) +
-            std::sqrt(3.) * norm(clumps_.angular_momentum[c]) / std::min({I.x, I.y, I.z}) *
-              shape_bounding_radius_[clumps_.shape[c]]) * dt;
-  }
-
   void Simulation::integrate_clumps(const Kick kick)
   {
     const double dt    = settings_.time_step;
@@ -643,47 +617,45 @@ namespace interlock::dem
     const long   n     = static_cast<long>(clumps_.size());
     double       local = 0., max_move = 0.;
     long         bad   = -1;
-#pragma omp parallel for schedule(static) reduction(+ : local) reduction(max : bad) if (n > settings_.min_spheres_for_threads / 8)
-    for (long c = 0; c < n; ++c)
+    // The threads take equal contiguous ranges. (Taking eight clumps at a time through all three
+    // stages, so that their member rows stay in the L1 cache, was measured 3 % slower.)
+#pragma omp parallel reduction(+ : local) reduction(max : bad, max_move) if (n > settings_.min_spheres_for_threads / 8)
     {
-      // Member forces and torques reduced to the body, in member order (deterministic).
-      const Vec3 X = clumps_.position[c];
-      Vec3       f = clumps_.mass[c] * g, t;
-      for (std::uint32_t m = clumps_.member_offset[c]; m < clumps_.member_offset[c + 1]; ++m)
+      const long n_threads = omp_get_num_threads(), thread = omp_get_thread_num();
+      const long first = n * thread / n_threads, last = n * (thread + 1) / n_threads;
+      for (long c = first; c < last; ++c)
       {
-        const std::uint32_t i = clumps_.member[m];
-        f += spheres_.force[i];
-        t += spheres_.torque[i] + cross(spheres_.position[i] - X, spheres_.force[i]);
+        // Member forces and torques reduced to the body, in member order (deterministic).
+        const Vec3 X = clumps_.position[c];
+        Vec3       f = clumps_.mass[c] * g, t;
+        for (std::uint32_t m = clumps_.member_offset[c]; m < clumps_.member_offset[c + 1]; ++m)
+        {
+          const std::uint32_t i = clumps_.member[m];
+          f += spheres_.force[i];
+          t += spheres_.torque[i] + cross(spheres_.position[i] - X, spheres_.force[i]);
+        }
+        if (alpha > 0.)
+          local += apply_local_damping(alpha, clumps_.velocity[c], clumps_.angular_velocity(c), f, t, dt);
+        clumps_.force[c]  = f;
+        clumps_.torque[c] = t;
+        if (kick == Kick::none)
+          continue;
+        const double h = kick == Kick::and_next_drift ? dt : 0.5 * dt;
+        clumps_.velocity[c] += (h * clumps_.inv_mass[c]) * f;
+        clumps_.angular_momentum[c] += h * t;
+        if (kick == Kick::and_next_drift)
+          clumps_.position[c] += dt * clumps_.velocity[c];
+        if (!(norm_square(clumps_.velocity[c]) + norm_square(clumps_.angular_momentum[c]) <
+              std::numeric_limits<double>::max()))
+          bad = std::max(bad, c);
       }
-      if (alpha > 0.)
-        local += apply_local_damping(alpha, clumps_.velocity[c], clumps_.angular_velocity(c), f, t, dt);
-      clumps_.force[c]  = f;
-      clumps_.torque[c] = t;
-      if (kick == Kick::none)
-        continue;
-      const double h = kick == Kick::and_next_drift ? dt : 0.5 * dt;
-      clumps_.velocity[c] += (h * clumps_.inv_mass[c]) * f;
-      clumps_.angular_momentum[c] += h * t;
-      if (kick == Kick::and_next_drift)
-        clumps_.position[c] += dt * clumps_.velocity[c];
-      if (!(norm_square(clumps_.velocity[c]) + norm_square(clumps_.angular_momentum[c]) <
-            std::numeric_limits<double>::max()))
-        bad = std::max(bad, c);
-    }
-    // The rotations in a loop of their own: each is a chain of dependent turns, and short
-    // independent iterations let the processor overlap the chains of neighbouring clumps.
-    if (kick == Kick::and_next_drift && bad < 0)
-    {
-#pragma omp parallel for schedule(static) if (n > settings_.min_spheres_for_threads / 8)
-      for (long c = 0; c < n; ++c)
-        clumps_.orientation[c] =
-          free_rotation(clumps_.orientation[c], clumps_.angular_momentum[c], clumps_.principal_inertia[c], dt);
-    }
-    if (kick != Kick::none && bad < 0)
-    {
-#pragma omp parallel for schedule(static) reduction(max : max_move) if (n > settings_.min_spheres_for_threads / 8)
-      for (long c = 0; c < n; ++c)
-        max_move = std::max(max_move, place_members(c, kick == Kick::and_next_drift));
+      if (kick != Kick::none && bad < 0)
+      {
+        // The rotations side by side in SIMD lanes (each is a chain of dependent turns).
+        if (kick == Kick::and_next_drift)
+          free_rotations(clumps_, first, last, dt);
+        max_move = place_members(first, last, kick == Kick::and_next_drift);
+      }
     }
     displacement_bound_ += max_move;
     dissipated_local_ += local;
@@ -748,6 +720,7 @@ namespace interlock::dem
         i = new_of_old[i];
       search_.bin(spheres_.position, spheres_.radius, settings_.skin);
     }
+    clumps_.find_consecutive();
 
     // Old active contacts, in rows by (new) owner index: partner, history and last force (so
     // that contacts() stays exact between a rebuild and the next force pass).
@@ -1346,7 +1319,7 @@ namespace interlock::dem
       clumps_.position[c] += dt * clumps_.velocity[c];
       clumps_.orientation[c] = free_rotation(clumps_.orientation[c], clumps_.angular_momentum[c],
                                              clumps_.principal_inertia[c], dt);
-      max_move = std::max(max_move, place_members(c, true));
+      max_move = std::max(max_move, place_members(c, c + 1, true));
     }
     displacement_bound_ += max_move;
 

@@ -336,9 +336,14 @@ namespace interlock::dem
     /** Clumps after the member forces of this step: reduce them to each body, damp, kick and
      * (when @p kick says so) drift and rotate, then place the members. */
     void integrate_clumps(Kick kick);
-    /** Member positions (if @p move), velocities and spin from the pose of clump @p c;
-     * returns a bound on the members' displacement over the step when they move (m). */
-    double place_members(std::size_t c, bool move);
+    /** Member positions (if @p move), velocities and spin from the poses of clumps
+     * [@p begin, @p end) (dem/clump_pass.cc); returns a bound on the members' displacement over
+     * the step when they move (m). */
+    double place_members(std::size_t begin, std::size_t end, bool move);
+    /** place_members() for the @p count members of one body, pose (@p r, @p X), velocity
+     * @p V, spin @p w; @p first the first member's sphere index (@p Consecutive) or row. */
+    template <bool Consecutive, bool Move>
+    void place_body(RotationMatrix r, Vec3 X, Vec3 V, Vec3 w, std::uint32_t first, std::uint32_t count);
     /** Largest sphere displacement since the last rebuild (m). */
     double max_displacement() const;
     /** gravity_of_material_ from settings_.gravity and settings_.weight_factor. */

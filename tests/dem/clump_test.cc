@@ -5,6 +5,7 @@
 #include "test_helpers.h"
 
 #include <dem/granular_box.h>
+#include <dem/specimen.h>
 
 #include <gtest/gtest.h>
 
@@ -186,6 +187,48 @@ TEST(Clump, TorqueFreeRotationConserves)
   EXPECT_LT(worst_energy, 1e-6);
   EXPECT_LT(rigid, 1e-15);
   EXPECT_LT(std::abs(sim.clumps().position[0].x - 0.1 * sim.time()), 1e-12);
+}
+
+// free_rotations() turns eight bodies at a time in SIMD lanes with the turns' libm branch taken
+// out; it must give the bits of free_rotation() body by body: for a range that starts off the
+// block boundary and ends in a partial block, with two bodies spinning so fast (ω dt ~ 1)
+// that their turns need libm, over 200 steps.
+TEST(Clump, RotationsInLanesEqualTheOneBodyForm)
+{
+  std::mt19937_64                        rng(11);
+  std::uniform_real_distribution<double> u(0., 1.);
+  ClumpSet                               set;
+  const std::size_t                      n = 29, begin = 3;
+  const double                           dt = 1e-4;
+  for (std::size_t c = 0; c < n; ++c)
+  {
+    const Vec3   I{1e-7 * (1. + u(rng)), 2e-7 * (1. + u(rng)), 4e-7 * (1. + u(rng))};
+    const double spin = (c == 9 || c == 20) ? 20000. : 50. * u(rng); // rad/s
+    set.principal_inertia.push_back(I);
+    set.orientation.push_back(uniform_rotation(u(rng), u(rng), u(rng)));
+    set.angular_momentum.push_back(spin * I.y * Vec3{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5});
+  }
+  std::vector<Quaternion> one_by_one = set.orientation;
+  for (int step = 0; step < 200; ++step)
+  {
+    free_rotations(set, begin, n, dt);
+    for (std::size_t c = begin; c < n; ++c)
+      one_by_one[c] = free_rotation(one_by_one[c], set.angular_momentum[c], set.principal_inertia[c], dt);
+  }
+  int differ = 0;
+  for (std::size_t c = 0; c < n; ++c)
+  {
+    const Quaternion &a = set.orientation[c], &b = one_by_one[c];
+    differ += !(a.w == b.w && a.x == b.x && a.y == b.y && a.z == b.z);
+  }
+  EXPECT_EQ(differ, 0) << "bodies whose orientation differs in some bit";
+  // The fast ones do take the libm branch (the branch-free form flags them), the others not.
+  for (std::size_t c = begin; c < n; ++c)
+  {
+    int large = 0;
+    internal::no_squish<false>(set.orientation[c], set.angular_momentum[c], set.principal_inertia[c], dt, large);
+    EXPECT_EQ(large, c == 9 || c == 20 ? 1 : 0) << "body " << c;
+  }
 }
 
 // The tennis-racket (Dzhanibekov) effect: spin about the intermediate axis with a small
