@@ -1,8 +1,8 @@
 // The clumps' rotations (eight bodies at a time, in SIMD lanes) and the placing of their
 // members. In a file of its own so that it can be compiled with -fno-math-errno
 // (dem/CMakeLists.txt): with the errno branch of std::sqrt (in Quaternion::normalized) the loop
-// over the lanes does not vectorise. Only the fallback for fast turns calls sin and cos, one body at a time, so nothing
-// here can go through libmvec.
+// over the lanes does not vectorise. Only the one-body form calls sin and cos, out of line, so
+// nothing here can go through libmvec.
 
 #include <dem/simulation.h>
 
@@ -12,9 +12,10 @@ namespace interlock::dem
 {
   namespace
   {
-    /** A body whose turns were too fast for the polynomial: the libm form. */
-    [[gnu::noinline]] Quaternion rotate_fast(const Quaternion &q, const Vec3 &l, const Vec3 &inertia,
-                                             const double dt)
+    /** free_rotation(), with libm for fast turns: a lane whose turns were too fast for the
+     * polynomial, and the bodies after the last full block. */
+    [[gnu::noinline]] Quaternion rotate_one(const Quaternion &q, const Vec3 &l, const Vec3 &inertia,
+                                            const double dt)
     {
       return free_rotation(q, l, inertia, dt);
     }
@@ -39,10 +40,10 @@ namespace interlock::dem
         out[k]   = internal::no_squish<false>(q[c + k], l[c + k], inertia[c + k], dt, large[k]);
       }
       for (std::size_t k = 0; k < lanes; ++k)
-        q[c + k] = large[k] ? rotate_fast(q[c + k], l[c + k], inertia[c + k], dt) : out[k];
+        q[c + k] = large[k] ? rotate_one(q[c + k], l[c + k], inertia[c + k], dt) : out[k];
     }
     for (; c < end; ++c)
-      q[c] = rotate_fast(q[c], l[c], inertia[c], dt);
+      q[c] = rotate_one(q[c], l[c], inertia[c], dt);
   }
 
   template <bool Consecutive, bool Move>

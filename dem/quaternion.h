@@ -47,8 +47,6 @@ namespace interlock::dem
   {
     Vec3 row[3];
 
-    RotationMatrix() = default;
-
     explicit RotationMatrix(const Quaternion &q)
     {
       const double xx = q.x * q.x, yy = q.y * q.y, zz = q.z * q.z;

@@ -1311,17 +1311,14 @@ namespace interlock::dem
     for (long i = 0; i < n_spheres; ++i)
       max_speed_sq = std::max(max_speed_sq, norm_square(spheres_.velocity[i]));
     displacement_bound_ += std::sqrt(max_speed_sq) * dt;
-    double max_move = 0.;
     for (std::size_t c = 0; c < clumps_.size(); ++c)
     {
       clumps_.velocity[c] += (0.5 * dt * clumps_.inv_mass[c]) * clumps_.force[c];
       clumps_.angular_momentum[c] += (0.5 * dt) * clumps_.torque[c];
       clumps_.position[c] += dt * clumps_.velocity[c];
-      clumps_.orientation[c] = free_rotation(clumps_.orientation[c], clumps_.angular_momentum[c],
-                                             clumps_.principal_inertia[c], dt);
-      max_move = std::max(max_move, place_members(c, c + 1, true));
     }
-    displacement_bound_ += max_move;
+    free_rotations(clumps_, 0, clumps_.size(), dt);
+    displacement_bound_ += place_members(0, clumps_.size(), true);
 
     const bool has_deformable_walls =
       std::any_of(walls_.begin(), walls_.end(), [](const Wall &w) { return w.deformable(); });
