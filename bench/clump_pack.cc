@@ -1,12 +1,17 @@
-// Timing driver for bench/clump_pack.sh: a pack of rigid clumps (default 10,648 grains of the
-// shipped 8-sphere template basalt_typical_a, d_eq = 6 mm) settling in a closed box under
+// Timing driver for bench/clump_pack.sh: a dense settled pack of rigid clumps (default 10,648
+// grains of the shipped 8-sphere template basalt_typical_a, d_eq = 6 mm) in a closed box under
 // gravity, or — for the overhead figure — the same number of free spheres of the members' mean
-// radius. Not a test.
+// radius, settled the same way. Not a test.
 //
-//   clump_pack_bench clumps|spheres [n_grains=10648] [settle_steps=20000] [timed_steps=4000] [yade_file]
+//   clump_pack_bench clumps|spheres [n_grains=10648] [settle_steps=80000] [timed_steps=2000] [yade_file]
 //
-// With yade_file, the members after settling (x, y, z, r, clump) are written there, so that
-// bench/clump_pack_yade.py times YADE on the same state.
+// Settling (all threads, not timed): settle_steps under tenfold gravity with dashpots, then a
+// quarter as many at the workload's law and g. Then one timed window of timed_steps on each
+// thread count from 1 to OMP_NUM_THREADS, one output line each. "agitation" is the kinetic
+// energy per body over its weight times d_eq (≪ 1 at rest).
+//
+// With yade_file, the members before the timed windows (x, y, z, r, clump) are written there,
+// so that bench/clump_pack_yade.py times YADE on the same state.
 //
 // Contacts: linear springs k_n 4.82e5, k_t 2.41e5 N/m, μ 0.69, no damping (the peer workload's
 // law of ../shared/bench/); ρ 2100 kg/m³; Δt 0.9 × 0.2 × the critical step.
@@ -32,25 +37,36 @@ using namespace interlock::dem;
 namespace
 {
   constexpr double d_eq = 0.006, density = 2100.;
+  // The settling (not timed): gravity raised tenfold and dashpots of c = 2ζ = 0.6 (restitution
+  // ≈ 0.37) close the lattice's gaps and damp the collisions; the peer's law and g afterwards.
+  constexpr double settle_gravity = 10., settle_damping = 0.6;
 
-  ContactModel peer_contacts()
+  /** The peer workload's law; @p damping c = 2ζ for the settling. */
+  ContactModel peer_contacts(const double damping = 0.)
   {
     LinearSpring l;
     l.normal_stiffness     = 4.82e5;
     l.tangential_stiffness = 2.41e5;
     l.friction             = 0.69;
+    l.damping              = damping;
     return ContactModel::linear(l, l);
+  }
+
+  /** Kinetic energy per body over its weight times d_eq: ≪ 1 when the pack has come to rest. */
+  double agitation(const Simulation &sim, const double m_body, const std::size_t n_bodies)
+  {
+    return sim.energies().kinetic() / (n_bodies * m_body * 9.81 * d_eq);
   }
 
   /**
    * Grains on a dense lattice: turned from the body frame by random angles up to 0.05 rad, at
-   * spacings of the body-frame extents plus what such a turn can add and a 2 % gap — so that
-   * under gravity the pack closes within the settling steps, as the peer workload's does.
+   * spacings of the body-frame extents plus what such a turn can add and a 2 % gap, which the
+   * settling closes.
    */
   std::unique_ptr<Simulation> clump_pack(const int n_side, const ClumpBody &shape, const SimulationSettings &s,
                                          Vec3 &box_hi)
   {
-    auto         sim     = std::make_unique<Simulation>(peer_contacts(), s);
+    auto         sim     = std::make_unique<Simulation>(peer_contacts(settle_damping), s);
     const double max_turn = 0.05;
     Vec3         spacing;
     for (int a = 0; a < 3; ++a)
@@ -85,7 +101,7 @@ namespace
   std::unique_ptr<Simulation> sphere_pack(const std::size_t n, const double r, const SimulationSettings &s,
                                           Vec3 &box_hi)
   {
-    auto         sim    = std::make_unique<Simulation>(peer_contacts(), s);
+    auto         sim    = std::make_unique<Simulation>(peer_contacts(settle_damping), s);
     const int    n_side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(n))));
     const double spacing = 2.1 * r;
     box_hi = {n_side * spacing, n_side * spacing, 1.2 * n_side * spacing};
@@ -107,8 +123,8 @@ int main(int argc, char **argv)
     AssertThrow(mode == "clumps" || mode == "spheres",
                 dealii::ExcMessage("usage: clump_pack_bench clumps|spheres [n_grains] [settle] [timed] [yade_file]"));
     const long        n_grains  = argc > 2 ? std::stol(argv[2]) : 10648;
-    const long        settle    = argc > 3 ? std::stol(argv[3]) : 20000;
-    const long        timed     = argc > 4 ? std::stol(argv[4]) : 4000;
+    const long        settle    = argc > 3 ? std::stol(argv[3]) : 80000;
+    const long        timed     = argc > 4 ? std::stol(argv[4]) : 2000;
     const std::string yade_file = argc > 5 ? argv[5] : "";
     const int   n_side   = static_cast<int>(std::lround(std::cbrt(static_cast<double>(n_grains))));
 
@@ -139,9 +155,18 @@ int main(int argc, char **argv)
       sim->walls().push_back(w);
 
     const double dt = settings.time_step;
+    sim->set_gravity({0., 0., -settle_gravity * 9.81});
     sim->setup();
-    const int threads = set_threads(0);
+    const int max_threads = set_threads(0);
+    // A dense settled pack: the settle steps under raised gravity with dashpots, then a quarter
+    // as many at the workload's law and g before the timed window.
     sim->run_steps(settle);
+    const double body_mass  = mode == "spheres" ? density * 4. / 3. * M_PI * std::pow(r_mean, 3) : m_grain;
+    const std::size_t bodies = mode == "spheres" ? sim->spheres().size() : sim->clumps().size();
+    const double after_settling = agitation(*sim, body_mass, bodies);
+    sim->set_contact_model(peer_contacts());
+    sim->set_gravity({0., 0., -9.81});
+    sim->run_steps(settle / 4);
     if (!yade_file.empty())
     {
       // Member spheres with their clump index, and the box, for bench/clump_pack_yade.py.
@@ -153,21 +178,26 @@ int main(int argc, char **argv)
         out << s.position[i].x << ',' << s.position[i].y << ',' << s.position[i].z << ',' << s.radius[i] << ','
             << static_cast<long>(s.clump[i] == SphereSet::no_clump ? -1 : static_cast<long>(s.clump[i])) << '\n';
     }
-    const auto          start    = std::chrono::steady_clock::now();
-    const std::uint64_t before   = sim->n_neighbor_rebuilds();
-    sim->run_steps(timed);
-    const std::uint64_t rebuilds = sim->n_neighbor_rebuilds() - before;
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double n_spheres = static_cast<double>(sim->spheres().size());
-    const double n_bodies  = mode == "spheres" ? n_spheres : static_cast<double>(sim->clumps().size());
-    std::size_t  active    = sim->contacts().size();
-    std::cout << "mode " << mode << " threads " << threads << " bodies " << n_bodies << " spheres " << n_spheres
-              << " dt " << dt << " timed_steps " << timed << " seconds " << seconds << " ns_per_sphere_step "
-              << 1e9 * seconds / (n_spheres * timed) << " ns_per_body_step " << 1e9 * seconds / (n_bodies * timed)
-              << " contacts_per_sphere " << active / n_spheres << " candidates_per_sphere "
-              << static_cast<double>(sim->n_candidate_pairs()) / n_spheres << " rebuilds_in_window " << rebuilds
-              << " bytes_per_sphere "
-              << sim->memory_consumption() / n_spheres << '\n';
+    // The timed windows one after the other, on 1 thread up to all of them.
+    for (int threads = 1; threads <= max_threads; ++threads)
+    {
+      set_threads(static_cast<unsigned int>(threads));
+      const auto          start    = std::chrono::steady_clock::now();
+      const std::uint64_t before   = sim->n_neighbor_rebuilds();
+      sim->run_steps(timed);
+      const std::uint64_t rebuilds = sim->n_neighbor_rebuilds() - before;
+      const double seconds   = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double n_spheres = static_cast<double>(sim->spheres().size());
+      const double n_bodies  = static_cast<double>(bodies);
+      std::cout << "mode " << mode << " threads " << threads << " bodies " << n_bodies << " spheres " << n_spheres
+                << " dt " << dt << " timed_steps " << timed << " seconds " << seconds << " ns_per_sphere_step "
+                << 1e9 * seconds / (n_spheres * timed) << " ns_per_body_step " << 1e9 * seconds / (n_bodies * timed)
+                << " contacts_per_sphere " << static_cast<double>(sim->contacts().size()) / n_spheres
+                << " candidates_per_sphere " << static_cast<double>(sim->n_candidate_pairs()) / n_spheres
+                << " rebuilds_in_window " << rebuilds << " bytes_per_sphere "
+                << sim->memory_consumption() / n_spheres << " agitation_settled " << after_settling
+                << " agitation_timed " << agitation(*sim, body_mass, bodies) << std::endl;
+    }
   }
   catch (const std::exception &e)
   {

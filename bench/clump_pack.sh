@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Clump speed: a pack of N_GRAINS (default 10,648) rigid clumps of the shipped 8-sphere template
-# basalt_typical_a (d_eq 6 mm) settling under gravity in a closed box, linear springs of the
-# peer workload; Interlock on 1 and 2 threads, the same number of free spheres (clump
-# overhead), and — when `yade` is installed — YADE on the same settled pack, one thread, in
-# this one invocation. Figures are ns per sphere-step (and per clump-step).
+# Clump speed: a dense settled pack of N_GRAINS (default 10,648) rigid clumps of the shipped
+# 8-sphere template basalt_typical_a (d_eq 6 mm) in a closed box, linear springs of the peer
+# workload; Interlock on 1 and 2 threads, the same number of free spheres settled the same way
+# (clump overhead), and — when `yade` is installed — YADE on the same settled pack, one thread,
+# in this one invocation. Figures are ns per sphere-step (and per clump-step). Each pack is
+# settled once (SETTLE steps with dashpots under tenfold gravity, a quarter as many at the
+# workload's law; see clump_pack.cc), then timed over TIMED steps on 1 thread and on 2.
 #
 #   bench/clump_pack.sh        (BUILD_DIR=build; N_GRAINS, SETTLE, TIMED, YADE_STEPS to change)
 #
@@ -12,7 +14,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$root/build}
 n=${N_GRAINS:-10648}
-settle=${SETTLE:-40000}
+settle=${SETTLE:-80000}
 timed=${TIMED:-2000}
 yade_steps=${YADE_STEPS:-200}
 
@@ -24,14 +26,14 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 field() { sed -n "s/.* $1 \([0-9.e+-]*\).*/\1/p"; }
-run() { # mode threads [yade file] -> the bench line
-  OMP_NUM_THREADS=$2 OMP_PROC_BIND=true "$build/bench/clump_pack_bench" "$1" "$n" "$settle" "$timed" ${3:-}
+run() { # mode [yade file] -> one bench line per thread count, 1 and 2
+  OMP_NUM_THREADS=2 OMP_PROC_BIND=true "$build/bench/clump_pack_bench" "$1" "$n" "$settle" "$timed" ${2:-}
 }
+line() { grep " threads $1 "; }
 
-echo "clumps, 1 thread ..." >&2;  c1=$(run clumps 1 "$work/pack.csv"); echo "$c1"
-echo "clumps, 2 threads ..." >&2; c2=$(run clumps 2); echo "$c2"
-echo "free spheres, 1 thread ..." >&2; s1=$(run spheres 1); echo "$s1"
-echo "free spheres, 2 threads ..." >&2; s2=$(run spheres 2); echo "$s2"
+echo "clumps: settling, then 1 and 2 threads ..." >&2; c=$(run clumps "$work/pack.csv"); echo "$c"
+echo "free spheres: settling, then 1 and 2 threads ..." >&2; s=$(run spheres); echo "$s"
+c1=$(echo "$c" | line 1); c2=$(echo "$c" | line 2); s1=$(echo "$s" | line 1)
 c1_ns=$(echo "$c1" | field ns_per_sphere_step); c2_ns=$(echo "$c2" | field ns_per_sphere_step)
 s1_ns=$(echo "$s1" | field ns_per_sphere_step)
 yade_ns=nan
