@@ -1,14 +1,15 @@
 // Timing driver for bench/clump_pack.sh: a dense settled pack of rigid clumps (default 10,648
 // grains of the shipped 8-sphere template basalt_typical_a, d_eq = 6 mm) in a closed box under
-// gravity, or — for the overhead figure — the same number of free spheres of the members' mean
-// radius, settled the same way. Not a test.
+// gravity, or as many free spheres settled the same way: `lattice`, of the members' mean radius
+// in columns with about as few contacts per sphere as the clumps (the overhead reference), or
+// `spheres`, a random dense pack with about eight times as many. Not a test.
 //
-//   clump_pack_bench clumps|spheres [n_grains=10648] [settle_steps=80000] [timed_steps=2000] [yade_file]
+//   clump_pack_bench clumps|lattice|spheres [n_grains=10648] [settle_steps=80000] [timed_steps=2000] [yade_file]
 //
 // Settling (all threads, not timed): settle_steps under tenfold gravity with dashpots, then a
-// quarter as many at the workload's law and g. Then one timed window of timed_steps on each
-// thread count from 1 to OMP_NUM_THREADS, one output line each. "agitation" is the kinetic
-// energy per body over its weight times d_eq (≪ 1 at rest).
+// quarter as many at g, still with dashpots. Then one timed window of timed_steps at the
+// workload's law (no damping) on each thread count from 1 to OMP_NUM_THREADS, one output line
+// each. "agitation" is the kinetic energy per body over its weight times d_eq (≪ 1 at rest).
 //
 // With yade_file, the members before the timed windows (x, y, z, r, clump) are written there,
 // so that bench/clump_pack_yade.py times YADE on the same state.
@@ -97,19 +98,34 @@ namespace
     return sim;
   }
 
-  /** As many free spheres of the members' mean radius, on a cubic lattice with 5 % gaps. */
-  std::unique_ptr<Simulation> sphere_pack(const std::size_t n, const double r, const SimulationSettings &s,
-                                          Vec3 &box_hi)
+  /**
+   * As many free spheres as the clumps have members. @p random false: of the members' mean
+   * radius on a cubic lattice with 5 % gaps, which settles into straight columns with about as
+   * few contacts per sphere as the settled clump pack (the overhead reference). @p random true:
+   * radii uniform within ±10 % of the mean on a loose lattice (spacing 3 r), each sphere shifted
+   * at random by up to 0.3 r along each axis, which settles into a random dense pack with
+   * about eight times as many contacts per sphere (the cost of contact-rich packs).
+   */
+  std::unique_ptr<Simulation> sphere_pack(const std::size_t n, const double r, const bool random,
+                                          const SimulationSettings &s, Vec3 &box_hi)
   {
-    auto         sim    = std::make_unique<Simulation>(peer_contacts(settle_damping), s);
-    const int    n_side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(n))));
-    const double spacing = 2.1 * r;
+    auto         sim     = std::make_unique<Simulation>(peer_contacts(settle_damping), s);
+    const int    n_side  = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(n))));
+    const double spacing = (random ? 3. : 2.1) * r;
     box_hi = {n_side * spacing, n_side * spacing, 1.2 * n_side * spacing};
+    std::mt19937_64                        rng(7);
+    std::uniform_real_distribution<double> u(-1., 1.);
     std::size_t id = 0;
     for (int k = 0; k < n_side && id < n; ++k)
       for (int j = 0; j < n_side && id < n; ++j)
         for (int i = 0; i < n_side && id < n; ++i, ++id)
-          sim->spheres().add(id, {(i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing}, r, density);
+        {
+          const Vec3 site{(i + 0.5) * spacing, (j + 0.5) * spacing, (k + 0.5) * spacing};
+          if (random)
+            sim->spheres().add(id, site + 0.3 * r * Vec3{u(rng), u(rng), u(rng)}, r * (1. + 0.1 * u(rng)), density);
+          else
+            sim->spheres().add(id, site, r, density);
+        }
     return sim;
   }
 } // namespace
@@ -120,8 +136,8 @@ int main(int argc, char **argv)
   {
     dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
     const std::string mode = argc > 1 ? argv[1] : "clumps";
-    AssertThrow(mode == "clumps" || mode == "spheres",
-                dealii::ExcMessage("usage: clump_pack_bench clumps|spheres [n_grains] [settle] [timed] [yade_file]"));
+    AssertThrow(mode == "clumps" || mode == "lattice" || mode == "spheres",
+                dealii::ExcMessage("usage: clump_pack_bench clumps|lattice|spheres [n_grains] [settle] [timed] [yade_file]"));
     const long        n_grains  = argc > 2 ? std::stol(argv[2]) : 10648;
     const long        settle    = argc > 3 ? std::stol(argv[3]) : 80000;
     const long        timed     = argc > 4 ? std::stol(argv[4]) : 2000;
@@ -138,8 +154,9 @@ int main(int argc, char **argv)
     // Δt = 0.9 × safety (0.2) × the critical step of Simulation (clumps: translation and
     // rotation about the least axis with the bounding radius as lever; spheres: rotation).
     const double m_grain = density * shape.solid_volume;
-    const double dt_crit = mode == "spheres" ?
-                             std::sqrt(0.4 * density * 4. / 3. * M_PI * std::pow(r_mean, 3) / 4.82e5) :
+    const bool   free    = mode != "clumps";
+    const double dt_crit = free ?
+                             std::sqrt(0.4 * density * 4. / 3. * M_PI * std::pow(0.9 * r_mean, 3) / 4.82e5) :
                              std::min(std::sqrt(m_grain / 4.82e5),
                                       std::sqrt(density * shape.solid_volume / shape.volume * shape.principal_moments.x /
                                                 (4.82e5 * std::pow(shape.bounding_radius(), 2))));
@@ -147,9 +164,8 @@ int main(int argc, char **argv)
     settings.time_step = 0.9 * 0.2 * dt_crit;
 
     Vec3 hi;
-    auto sim = mode == "spheres" ?
-                 sphere_pack(static_cast<std::size_t>(n_side) * n_side * n_side * shape.member_radius.size(), r_mean,
-                             settings, hi) :
+    auto sim = free ? sphere_pack(static_cast<std::size_t>(n_side) * n_side * n_side * shape.member_radius.size(),
+                                  r_mean, mode == "spheres", settings, hi) :
                  clump_pack(n_side, shape, settings, hi);
     for (const Wall &w : box_walls({0., 0., 0.}, hi))
       sim->walls().push_back(w);
@@ -159,14 +175,14 @@ int main(int argc, char **argv)
     sim->setup();
     const int max_threads = set_threads(0);
     // A dense settled pack: the settle steps under raised gravity with dashpots, then a quarter
-    // as many at the workload's law and g before the timed window.
+    // as many at g, still damped (the pack eases without bouncing), then the workload's law.
     sim->run_steps(settle);
-    const double body_mass  = mode == "spheres" ? density * 4. / 3. * M_PI * std::pow(r_mean, 3) : m_grain;
-    const std::size_t bodies = mode == "spheres" ? sim->spheres().size() : sim->clumps().size();
+    const double body_mass  = free ? density * 4. / 3. * M_PI * std::pow(r_mean, 3) : m_grain;
+    const std::size_t bodies = free ? sim->spheres().size() : sim->clumps().size();
     const double after_settling = agitation(*sim, body_mass, bodies);
-    sim->set_contact_model(peer_contacts());
     sim->set_gravity({0., 0., -9.81});
     sim->run_steps(settle / 4);
+    sim->set_contact_model(peer_contacts());
     if (!yade_file.empty())
     {
       // Member spheres with their clump index, and the box, for bench/clump_pack_yade.py.
@@ -182,6 +198,11 @@ int main(int argc, char **argv)
     for (int threads = 1; threads <= max_threads; ++threads)
     {
       set_threads(static_cast<unsigned int>(threads));
+      // One neighbour rebuild timed on its own (binning, locality sort, pairs, history carried).
+      const auto rebuild_start = std::chrono::steady_clock::now();
+      sim->rebuild_now();
+      const double rebuild_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - rebuild_start).count();
       const auto          start    = std::chrono::steady_clock::now();
       const std::uint64_t before   = sim->n_neighbor_rebuilds();
       sim->run_steps(timed);
@@ -194,7 +215,8 @@ int main(int argc, char **argv)
                 << 1e9 * seconds / (n_spheres * timed) << " ns_per_body_step " << 1e9 * seconds / (n_bodies * timed)
                 << " contacts_per_sphere " << static_cast<double>(sim->contacts().size()) / n_spheres
                 << " candidates_per_sphere " << static_cast<double>(sim->n_candidate_pairs()) / n_spheres
-                << " rebuilds_in_window " << rebuilds << " bytes_per_sphere "
+                << " rebuilds_in_window " << rebuilds << " seconds_per_rebuild " << rebuild_seconds
+                << " bytes_per_sphere "
                 << sim->memory_consumption() / n_spheres << " agitation_settled " << after_settling
                 << " agitation_timed " << agitation(*sim, body_mass, bodies) << std::endl;
     }

@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Clump speed: a dense settled pack of N_GRAINS (default 10,648) rigid clumps of the shipped
 # 8-sphere template basalt_typical_a (d_eq 6 mm) in a closed box, linear springs of the peer
-# workload; Interlock on 1 and 2 threads, the same number of free spheres settled the same way
-# (clump overhead), and — when `yade` is installed — YADE on the same settled pack, one thread,
-# in this one invocation. Figures are ns per sphere-step (and per clump-step). Each pack is
-# settled once (SETTLE steps with dashpots under tenfold gravity, a quarter as many at the
-# workload's law; see clump_pack.cc), then timed over TIMED steps on 1 thread and on 2.
+# workload; Interlock on 1 and 2 threads, against the same number of free spheres settled the
+# same way into columns with about as few contacts per sphere (the clump overhead), and — when
+# `yade` is installed — YADE on the same settled clump pack, one thread, in this one invocation.
+# With DENSE=1 also a random dense pack of free spheres (eight times the contacts per sphere;
+# its settling alone takes about ten minutes). Figures are ns per sphere-step (and per
+# clump-step). Each pack is settled once (SETTLE steps with dashpots under tenfold gravity, a
+# quarter as many at g, still damped; see clump_pack.cc), then timed at the workload's law over
+# TIMED steps on 1 thread and on 2.
 #
-#   bench/clump_pack.sh        (BUILD_DIR=build; N_GRAINS, SETTLE, TIMED, YADE_STEPS to change)
+#   bench/clump_pack.sh        (BUILD_DIR=build; N_GRAINS, SETTLE, TIMED, YADE_STEPS, DENSE)
 #
 # Ends with one machine-readable RESULT line.
 set -euo pipefail
@@ -32,7 +35,10 @@ run() { # mode [yade file] -> one bench line per thread count, 1 and 2
 line() { grep " threads $1 "; }
 
 echo "clumps: settling, then 1 and 2 threads ..." >&2; c=$(run clumps "$work/pack.csv"); echo "$c"
-echo "free spheres: settling, then 1 and 2 threads ..." >&2; s=$(run spheres); echo "$s"
+echo "free spheres in columns: settling, then 1 and 2 threads ..." >&2; s=$(run lattice); echo "$s"
+if [[ ${DENSE:-0} == 1 ]]; then
+  echo "free spheres, random dense pack: settling, then 1 and 2 threads ..." >&2; run spheres
+fi
 c1=$(echo "$c" | line 1); c2=$(echo "$c" | line 2); s1=$(echo "$s" | line 1)
 c1_ns=$(echo "$c1" | field ns_per_sphere_step); c2_ns=$(echo "$c2" | field ns_per_sphere_step)
 s1_ns=$(echo "$s1" | field ns_per_sphere_step)
