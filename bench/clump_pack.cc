@@ -154,8 +154,8 @@ int main(int argc, char **argv)
     // Δt = 0.9 × safety (0.2) × the critical step of Simulation (clumps: translation and
     // rotation about the least axis with the bounding radius as lever; spheres: rotation).
     const double m_grain = density * shape.solid_volume;
-    const bool   free    = mode != "clumps";
-    const double dt_crit = free ?
+    const bool   free_spheres = mode != "clumps";
+    const double dt_crit = free_spheres ?
                              std::sqrt(0.4 * density * 4. / 3. * M_PI * std::pow(0.9 * r_mean, 3) / 4.82e5) :
                              std::min(std::sqrt(m_grain / 4.82e5),
                                       std::sqrt(density * shape.solid_volume / shape.volume * shape.principal_moments.x /
@@ -164,7 +164,7 @@ int main(int argc, char **argv)
     settings.time_step = 0.9 * 0.2 * dt_crit;
 
     Vec3 hi;
-    auto sim = free ? sphere_pack(static_cast<std::size_t>(n_side) * n_side * n_side * shape.member_radius.size(),
+    auto sim = free_spheres ? sphere_pack(static_cast<std::size_t>(n_side) * n_side * n_side * shape.member_radius.size(),
                                   r_mean, mode == "spheres", settings, hi) :
                  clump_pack(n_side, shape, settings, hi);
     for (const Wall &w : box_walls({0., 0., 0.}, hi))
@@ -177,9 +177,9 @@ int main(int argc, char **argv)
     // A dense settled pack: the settle steps under raised gravity with dashpots, then a quarter
     // as many at g, still damped (the pack eases without bouncing), then the workload's law.
     sim->run_steps(settle);
-    const double body_mass  = free ? density * 4. / 3. * M_PI * std::pow(r_mean, 3) : m_grain;
-    const std::size_t bodies = free ? sim->spheres().size() : sim->clumps().size();
-    const double after_settling = agitation(*sim, body_mass, bodies);
+    const double body_mass  = free_spheres ? density * 4. / 3. * M_PI * std::pow(r_mean, 3) : m_grain;
+    const std::size_t bodies = free_spheres ? sim->spheres().size() : sim->clumps().size();
+    const double after_10g = agitation(*sim, body_mass, bodies);
     sim->set_gravity({0., 0., -9.81});
     sim->run_steps(settle / 4);
     sim->set_contact_model(peer_contacts());
@@ -217,7 +217,7 @@ int main(int argc, char **argv)
                 << " candidates_per_sphere " << static_cast<double>(sim->n_candidate_pairs()) / n_spheres
                 << " rebuilds_in_window " << rebuilds << " seconds_per_rebuild " << rebuild_seconds
                 << " bytes_per_sphere "
-                << sim->memory_consumption() / n_spheres << " agitation_settled " << after_settling
+                << sim->memory_consumption() / n_spheres << " agitation_10g " << after_10g
                 << " agitation_timed " << agitation(*sim, body_mass, bodies) << std::endl;
     }
   }
