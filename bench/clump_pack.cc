@@ -37,9 +37,10 @@ using namespace interlock::dem;
 
 namespace
 {
-  constexpr double d_eq = 0.006, density = 2100.;
+  constexpr double d_eq = 0.006, density = 2100., g = 9.81;
   // The settling (not timed): gravity raised tenfold and dashpots of c = 2ζ = 0.6 (restitution
-  // ≈ 0.37) close the lattice's gaps and damp the collisions; the peer's law and g afterwards.
+  // ≈ 0.37) close the lattice's gaps and damp the collisions; then g, still damped; the peer's
+  // law only for the timed windows.
   constexpr double settle_gravity = 10., settle_damping = 0.6;
 
   /** The peer workload's law; @p damping c = 2ζ for the settling. */
@@ -56,7 +57,7 @@ namespace
   /** Kinetic energy per body over its weight times d_eq: ≪ 1 when the pack has come to rest. */
   double agitation(const Simulation &sim, const double m_body, const std::size_t n_bodies)
   {
-    return sim.energies().kinetic() / (n_bodies * m_body * 9.81 * d_eq);
+    return sim.energies().kinetic() / (n_bodies * m_body * g * d_eq);
   }
 
   /**
@@ -171,7 +172,7 @@ int main(int argc, char **argv)
       sim->walls().push_back(w);
 
     const double dt = settings.time_step;
-    sim->set_gravity({0., 0., -settle_gravity * 9.81});
+    sim->set_gravity({0., 0., -settle_gravity * g});
     sim->setup();
     const int max_threads = set_threads(0);
     // A dense settled pack: the settle steps under raised gravity with dashpots, then a quarter
@@ -180,7 +181,7 @@ int main(int argc, char **argv)
     const double body_mass  = free_spheres ? density * 4. / 3. * M_PI * std::pow(r_mean, 3) : m_grain;
     const std::size_t bodies = free_spheres ? sim->spheres().size() : sim->clumps().size();
     const double after_10g = agitation(*sim, body_mass, bodies);
-    sim->set_gravity({0., 0., -9.81});
+    sim->set_gravity({0., 0., -g});
     sim->run_steps(settle / 4);
     sim->set_contact_model(peer_contacts());
     if (!yade_file.empty())
