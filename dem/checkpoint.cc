@@ -20,7 +20,7 @@ namespace interlock::dem
 
   namespace
   {
-    constexpr int format_version = 3; // 2: bonds; 3: rolling moments in the contact memory
+    constexpr int format_version = 4; // 2: bonds; 3: rolling moments in the contact memory; 4: adaptive skin
 
     template <typename T>
     hid_t h5_type()
@@ -211,7 +211,9 @@ namespace interlock::dem
     f.write_scalar("time_s", time_);
     f.write_scalar("step", step_);
     f.write_scalar("n_rebuilds", n_rebuilds_);
-    f.write_scalar("skin_m", settings_.skin);
+    f.write_scalar("skin_m", skin_);
+    f.write_scalar("skin_max_m", settings_.skin);
+    f.write_scalar("step_at_rebuild", step_at_rebuild_);
     f.write_scalar("wall_travel_since_rebuild_m", wall_travel_since_rebuild_);
     f.write_scalar("displacement_bound_m", displacement_bound_);
     f.write_scalar("initial_energy_J", initial_energy_);
@@ -358,7 +360,9 @@ namespace interlock::dem
     time_                      = f.read_scalar<double>("time_s");
     step_                      = f.read_scalar<std::uint64_t>("step");
     n_rebuilds_                = f.read_scalar<std::uint64_t>("n_rebuilds");
-    settings_.skin             = f.read_scalar<double>("skin_m");
+    skin_                      = f.read_scalar<double>("skin_m");
+    settings_.skin             = f.read_scalar<double>("skin_max_m");
+    step_at_rebuild_           = f.read_scalar<std::uint64_t>("step_at_rebuild");
     wall_travel_since_rebuild_ = f.read_scalar<double>("wall_travel_since_rebuild_m");
     displacement_bound_        = f.read_scalar<double>("displacement_bound_m");
     initial_energy_            = f.read_scalar<double>("initial_energy_J");

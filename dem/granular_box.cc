@@ -181,7 +181,8 @@ namespace interlock::dem
     double r_min = seeds.front().radius;
     for (const SphereSeed &s : seeds)
       r_min = std::min(r_min, s.radius);
-    settings.skin = prm.simulation.skin_factor * 2. * r_min;
+    settings.skin          = prm.simulation.skin_factor * 2. * r_min;
+    settings.adaptive_skin = prm.simulation.adaptive_skin;
 
     auto sim = std::make_unique<Simulation>(make_contact_model(prm.contact), settings);
     const Box &box = prm.walls.box;
@@ -223,7 +224,8 @@ namespace interlock::dem
         << "  time step " << dt << " s = " << std::setprecision(3)
         << 100. * dt / sim->critical_time_step() << " % of the critical step "
         << sim->critical_time_step() << " s (" << sim->critical_time_step_origin() << ")\n"
-        << "  Verlet skin " << sim->settings().skin << " m, " << sim->n_candidate_pairs()
+        << "  Verlet skin " << sim->settings().skin << " m"
+        << (sim->settings().adaptive_skin ? " (adaptive, at most)" : "") << ", " << sim->n_candidate_pairs()
         << " candidate pairs, " << n_steps << " steps to t = " << prm.simulation.end_time << " s\n"
         << std::setprecision(6);
 

@@ -20,6 +20,7 @@ namespace interlock::dem
     double       time_step_safety = 0.2;
     Vec3         gravity          = {0., 0., -9.81};
     double       skin_factor      = 0.25;
+    bool         adaptive_skin    = false;
     double       output_interval  = 0.05;
     double       series_interval  = 0.005;
     unsigned int threads          = 0;

@@ -97,6 +97,7 @@ namespace interlock::dem
       const double r_min = *std::min_element(spheres_.radius.begin(), spheres_.radius.end());
       settings_.skin     = 0.5 * r_min;
     }
+    skin_ = settings_.skin;
 
     check_time_step();
 
@@ -696,9 +697,28 @@ namespace interlock::dem
                            "spheres out."));
   }
 
+  void Simulation::adapt_skin()
+  {
+    if (!settings_.adaptive_skin)
+    {
+      skin_ = settings_.skin;
+      return;
+    }
+    if (step_ <= step_at_rebuild_) // no steps since the last lists: nothing measured
+      return;
+    // Over the interval, no sphere moved more than displacement_bound_ and no wall more than
+    // wall_travel_since_rebuild_; at that pace the lists last target_rebuild_interval steps when
+    // half the skin covers both. (The rebuild test itself is unchanged, so a sudden speed-up
+    // only brings the next rebuild sooner.)
+    const double per_step =
+      (displacement_bound_ + wall_travel_since_rebuild_) / static_cast<double>(step_ - step_at_rebuild_);
+    skin_ = std::clamp(2. * target_rebuild_interval * per_step, 0.1 * settings_.skin, settings_.skin);
+  }
+
   void Simulation::rebuild_neighbor_lists()
   {
     const std::size_t n = spheres_.size();
+    adapt_skin();
 
     // Contact history to carry over: (owner gid-free key by local index) -> xi, for pairs and
     // wall contacts that were in contact. Local indices change if the spheres are re-sorted.
@@ -706,7 +726,7 @@ namespace interlock::dem
     for (std::size_t i = 0; i < n; ++i)
       new_of_old[i] = static_cast<std::uint32_t>(i);
 
-    search_.bin(spheres_.position, spheres_.radius, settings_.skin);
+    search_.bin(spheres_.position, spheres_.radius, skin_);
     if (settings_.sort_for_locality)
     {
       const std::vector<std::uint32_t> order =
@@ -718,7 +738,7 @@ namespace interlock::dem
       bonds_.renumber_spheres(new_of_old);
       for (auto &[i, w] : attached_)
         i = new_of_old[i];
-      search_.bin(spheres_.position, spheres_.radius, settings_.skin);
+      search_.bin(spheres_.position, spheres_.radius, skin_);
     }
     clumps_.find_consecutive();
 
@@ -845,7 +865,7 @@ namespace interlock::dem
     for (std::size_t i = 0; i < n; ++i)
     {
       const Vec3   x   = spheres_.position[i];
-      const double cut = spheres_.radius[i] + settings_.skin;
+      const double cut = spheres_.radius[i] + skin_;
       for (std::uint32_t w = 0; w < walls_.size(); ++w)
         if (norm_square(walls_[w].closest_point(x) - x) < cut * cut)
         {
@@ -875,6 +895,7 @@ namespace interlock::dem
     }
     bonds_broke_                 = false;
     displacement_bound_          = 0.;
+    step_at_rebuild_             = step_;
     ++n_rebuilds_;
   }
 
@@ -1369,7 +1390,7 @@ namespace interlock::dem
 
       // Rebuild when a sphere may have used up half the skin: the running bound Σ max|v| Δt
       // costs nothing; only when it says so are the real displacements measured.
-      const double half_skin = 0.5 * settings_.skin - wall_travel_since_rebuild_;
+      const double half_skin = 0.5 * skin_ - wall_travel_since_rebuild_;
       if (bonds_broke_) // broken pairs become contact candidates
         rebuild_neighbor_lists();
       else if (displacement_bound_ > half_skin)

@@ -25,6 +25,17 @@ namespace interlock::dem
     double time_step_safety = 0.2;  ///< fraction of the critical step allowed
     Vec3   gravity          = {0., 0., -9.81}; ///< m/s²
     double skin             = 0.;   ///< Verlet skin (m); 0: a quarter of the smallest diameter
+    /**
+     * Adapt the skin at each neighbour rebuild to the motion of the interval just ended, from
+     * a tenth of @p skin up to @p skin, so that rebuilds come about every
+     * Simulation::target_rebuild_interval steps (see Simulation::adapt_skin()). A slow,
+     * dense pack then carries far fewer candidate pairs; fast flows keep @p skin. The
+     * trajectory does not depend on the skin beyond round-off (the partner order in the rows
+     * follows the cell size). Off by default for now: the documented scenario figures were
+     * measured with the fixed skin, and at round-off the model-data loop's negative control
+     * flips (see README, "The DEM engine").
+     */
+    bool   adaptive_skin    = false;
     double local_damping    = 0.;   ///< PFC local damping α in [0, 1)
     double max_initial_overlap = 0.05; ///< largest δ/r_min accepted at setup
     bool   sort_for_locality   = true;
@@ -217,6 +228,13 @@ namespace interlock::dem
     double        time() const { return time_; }
     std::uint64_t step_number() const { return step_; }
     std::uint64_t n_neighbor_rebuilds() const { return n_rebuilds_; }
+    /** The Verlet skin of the current neighbour lists (m): settings().skin, or less when
+     * adaptive. */
+    double skin() const { return skin_; }
+    /** The rebuild interval the adaptive skin aims at (steps). A rebuild costs about as much as
+     * 10–15 steps; shorter intervals spend more on rebuilds than the smaller skin saves on pairs
+     * (measured on bench/clump_pack, 2026-12-24). */
+    static constexpr double target_rebuild_interval = 50.;
     std::size_t   n_candidate_pairs() const { return pair_partner_.size(); }
 
     /**
@@ -255,6 +273,8 @@ namespace interlock::dem
 
     /** Re-sort spheres by cell at each rebuild (default) or keep their order. */
     void set_sort_for_locality(const bool sort) { settings_.sort_for_locality = sort; }
+    /** Adapt the Verlet skin from the next rebuild on (SimulationSettings::adaptive_skin). */
+    void set_adaptive_skin(const bool adaptive) { settings_.adaptive_skin = adaptive; }
 
     /**
      * Write the complete state — spheres, clumps and their shapes, walls, contact lists with
@@ -403,6 +423,11 @@ namespace interlock::dem
     double        time_ = 0.;
     std::uint64_t step_ = 0;
     std::uint64_t n_rebuilds_ = 0;
+    double        skin_ = 0.;            ///< of the current lists (m); ≤ settings_.skin
+    std::uint64_t step_at_rebuild_ = 0;  ///< step_ at the last rebuild
+    /** Before a rebuild: with settings_.adaptive_skin, the skin for the next lists from the
+     * interval since the last rebuild. */
+    void adapt_skin();
     double        wall_travel_since_rebuild_ = 0.;
     std::vector<Vec3> wall_displacement_at_rebuild_; ///< per wall (m)
     std::vector<std::array<Vec3, 3>> wall_vertex_displacement_at_rebuild_; ///< deformable walls (m)

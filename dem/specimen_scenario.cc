@@ -237,6 +237,7 @@ namespace interlock::dem
         for (const double r : b.member_radius)
           r_min = std::min(r_min, r / b.equivalent_diameter());
       settings.skin = prm.simulation.skin_factor * 2. * r_min * *std::min_element(p.diameters.begin(), p.diameters.end());
+      settings.adaptive_skin = prm.simulation.adaptive_skin;
 
       log << "specimen: " << p.diameters.size() << " grains, " << n_threads << " thread(s)\n";
       const auto     start = std::chrono::steady_clock::now();

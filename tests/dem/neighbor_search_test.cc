@@ -10,9 +10,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <random>
 #include <set>
+
+#include <unistd.h>
 
 using namespace interlock::dem;
 using namespace interlock::dem::testing;
@@ -125,4 +128,103 @@ TEST(NeighborSearch, ContactHistorySurvivesRebuildAndResort)
     ASSERT_TRUE(after.count(key));
     EXPECT_EQ(norm(after.at(key) - xi), 0.);
   }
+}
+
+// The adaptive skin (SimulationSettings::adaptive_skin) only changes how many candidates the
+// lists carry, never which spheres touch: a settled heap continued from one saved state with
+// the full skin and with the adaptive one keeps the same contacts at every check and the same
+// positions to round-off over 10,000 steps (the rows' partner order, and so the summation order, depends on the
+// cell size), while the adaptive lists shrink to their floor of a tenth of the skin and carry
+// far fewer candidates. Saved and loaded mid-way, the adaptive run continues bitwise.
+TEST(NeighborSearch, AdaptiveSkinKeepsEveryContactWithFewerCandidates)
+{
+  auto box = [](const bool adaptive) {
+    GranularBoxParameters p;
+    p.simulation.time_step     = 1e-6;
+    p.simulation.adaptive_skin = adaptive;
+    p.contact.law              = "linear";
+    p.contact.sphere           = {4.82e5, 2.41e5, 0., 0., 0.5, 0.5};
+    p.contact.wall             = {4.82e5, 2.41e5, 0., 0., 0.5, 0.5};
+    p.particles.source         = "random";
+    p.particles.count          = 300;
+    p.particles.radius_min     = 0.002;
+    p.particles.radius_max     = 0.004;
+    p.particles.region         = {{0., 0., 0.}, {0.05, 0.05, 0.12}};
+    p.walls.box                = {{0., 0., 0.}, {0.05, 0.05, 0.12}};
+    return build_granular_box(p, "");
+  };
+  const std::string stem   = (std::filesystem::temp_directory_path() / "interlock_adaptive_skin_").string() +
+                            std::to_string(::getpid());
+  const std::string heap   = stem + "_heap.h5";
+  const std::string midway = stem + "_midway.h5";
+  {
+    auto pour = box(false);
+    pour->setup();
+    pour->run_steps(250000); // fallen into a heap
+    pour->save_state(heap);
+  }
+  auto full = box(false), adaptive = box(true);
+  full->load_state(heap);
+  adaptive->load_state(heap);
+  const double max_skin = full->skin();
+  ASSERT_EQ(adaptive->skin(), max_skin);
+  const std::uint64_t full_rebuilds0     = full->n_neighbor_rebuilds();
+  const std::uint64_t adaptive_rebuilds0 = adaptive->n_neighbor_rebuilds();
+
+  auto contact_keys = [](const Simulation &sim) {
+    std::set<std::pair<std::uint64_t, std::uint64_t>> keys;
+    const auto &gid = sim.spheres().global_id;
+    for (const ContactRecord &c : sim.contacts())
+      keys.emplace(gid[c.sphere], c.is_wall ? ~std::uint64_t(c.other) : gid[c.other]);
+    std::set<std::pair<std::uint64_t, std::uint64_t>> sorted;
+    for (const auto &[a, b] : keys)
+      sorted.emplace(std::min(a, b), std::max(a, b));
+    return sorted;
+  };
+  auto positions_by_id = [](const Simulation &sim) {
+    std::map<std::uint64_t, Vec3> x;
+    for (std::size_t i = 0; i < sim.spheres().size(); ++i)
+      x[sim.spheres().global_id[i]] = sim.spheres().position[i];
+    return x;
+  };
+  std::size_t full_candidates = 0, adaptive_candidates = 0, checks = 0;
+  for (int round = 0; round < 20; ++round)
+  {
+    full->run_steps(500);
+    adaptive->run_steps(500);
+    EXPECT_EQ(contact_keys(*full), contact_keys(*adaptive)) << "after " << 500 * (round + 1) << " steps";
+    full_candidates += full->n_candidate_pairs();
+    adaptive_candidates += adaptive->n_candidate_pairs();
+    ++checks;
+    if (round == 9)
+      adaptive->save_state(midway);
+  }
+  double worst = 0.;
+  const auto xf = positions_by_id(*full), xa = positions_by_id(*adaptive);
+  for (const auto &[id, x] : xf)
+    worst = std::max(worst, norm(x - xa.at(id)));
+  std::printf("adaptive skin %.3g m (full %.3g m), %.2f against %.2f candidates per check, rebuilds %llu "
+              "against %llu; largest position difference after 10,000 steps %.2e m\n",
+              adaptive->skin(), max_skin, static_cast<double>(adaptive_candidates) / checks,
+              static_cast<double>(full_candidates) / checks,
+              static_cast<unsigned long long>(adaptive->n_neighbor_rebuilds() - adaptive_rebuilds0),
+              static_cast<unsigned long long>(full->n_neighbor_rebuilds() - full_rebuilds0), worst);
+  EXPECT_LT(worst, 1e-9); // radii 2–4 mm: round-off, not a missed or spurious contact
+  EXPECT_DOUBLE_EQ(adaptive->skin(), 0.1 * max_skin); // a slow heap: the floor
+  EXPECT_LT(static_cast<double>(adaptive_candidates), 0.85 * static_cast<double>(full_candidates));
+  EXPECT_GT(adaptive->n_neighbor_rebuilds() - adaptive_rebuilds0, full->n_neighbor_rebuilds() - full_rebuilds0);
+
+  // Continued from the mid-way save, the adaptive run repeats its second half bit for bit.
+  auto again = box(true);
+  again->load_state(midway);
+  for (int round = 10; round < 20; ++round) // in the same calls (a call's last kick is a half kick)
+    again->run_steps(500);
+  std::size_t differ = 0;
+  const auto  xg = positions_by_id(*again);
+  for (const auto &[id, x] : xa)
+    differ += !(x.x == xg.at(id).x && x.y == xg.at(id).y && x.z == xg.at(id).z);
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(again->skin(), adaptive->skin());
+  std::filesystem::remove(heap);
+  std::filesystem::remove(midway);
 }
