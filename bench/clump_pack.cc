@@ -8,11 +8,15 @@
 //
 // Settling (all threads, not timed): settle_steps under tenfold gravity with dashpots, then a
 // quarter as many at g, still with dashpots. Then one timed window of timed_steps at the
-// workload's law (no damping) on each thread count from 1 to OMP_NUM_THREADS, one output line
-// each. "agitation" is the kinetic energy per body over its weight times d_eq (≪ 1 at rest).
+// workload's law (no damping) on each thread count from 1 to OMP_NUM_THREADS, first with the
+// full fixed Verlet skin, then with the adaptive one (SimulationSettings::adaptive_skin), one
+// output line each. "agitation" is the kinetic energy per body over its weight times d_eq (≪ 1 at rest).
 //
 // With yade_file, the members before the timed windows (x, y, z, r, clump) are written there,
 // so that bench/clump_pack_yade.py times YADE on the same state.
+//
+// Environment: STATE=file loads the settled pack from the file when it exists and saves it
+// there after settling when it does not (to time two builds on one state).
 //
 // Contacts: linear springs k_n 4.82e5, k_t 2.41e5 N/m, μ 0.69, no damping (the peer workload's
 // law of ../shared/bench/); ρ 2100 kg/m³; Δt 0.9 × 0.2 × the critical step.
@@ -24,6 +28,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -163,6 +168,7 @@ int main(int argc, char **argv)
                                                 (4.82e5 * std::pow(shape.bounding_radius(), 2))));
     SimulationSettings settings;
     settings.time_step = 0.9 * 0.2 * dt_crit;
+    settings.adaptive_skin = true; // for the settling; the timed windows run both ways
 
     Vec3 hi;
     auto sim = free_spheres ? sphere_pack(static_cast<std::size_t>(n_side) * n_side * n_side * shape.member_radius.size(),
@@ -172,17 +178,38 @@ int main(int argc, char **argv)
       sim->walls().push_back(w);
 
     const double dt = settings.time_step;
-    sim->set_gravity({0., 0., -settle_gravity * g});
-    sim->setup();
     const int max_threads = set_threads(0);
-    // A dense settled pack: the settle steps under raised gravity with dashpots, then a quarter
-    // as many at g, still damped (the pack eases without bouncing), then the workload's law.
-    sim->run_steps(settle);
     const double body_mass  = free_spheres ? density * 4. / 3. * M_PI * std::pow(r_mean, 3) : m_grain;
+    // STATE=file: the settled pack is loaded from there when the file exists (so that two builds
+    // or settings time the same state), and saved there after settling when it does not.
+    const char *const state = std::getenv("STATE");
+    double            after_10g = std::nan("");
+    if (state != nullptr && std::ifstream(state).good())
+    {
+      const std::size_t built_spheres = sim->spheres().size(), built_clumps = sim->clumps().size();
+      sim->load_state(state);
+      AssertThrow(sim->spheres().size() == built_spheres && sim->clumps().size() == built_clumps,
+                  dealii::ExcMessage("STATE=" + std::string(state) + " holds another pack (" +
+                                     std::to_string(sim->spheres().size()) + " spheres, " +
+                                     std::to_string(sim->clumps().size()) + " clumps) than mode " + mode +
+                                     " builds: remove the file or name another one."));
+      std::cerr << "clump_pack_bench: settled pack loaded from " << state << '\n';
+    }
+    else
+    {
+      // A dense settled pack: the settle steps under raised gravity with dashpots, then a quarter
+      // as many at g, still damped (the pack eases without bouncing), then the workload's law.
+      sim->set_gravity({0., 0., -settle_gravity * g});
+      sim->setup();
+      sim->run_steps(settle);
+      after_10g = agitation(*sim, body_mass, free_spheres ? sim->spheres().size() : sim->clumps().size());
+      sim->set_gravity({0., 0., -g});
+      sim->run_steps(settle / 4);
+      if (state != nullptr)
+        sim->save_state(state);
+    }
     const std::size_t bodies = free_spheres ? sim->spheres().size() : sim->clumps().size();
-    const double after_10g = agitation(*sim, body_mass, bodies);
     sim->set_gravity({0., 0., -g});
-    sim->run_steps(settle / 4);
     sim->set_contact_model(peer_contacts());
     if (!yade_file.empty())
     {
@@ -196,31 +223,35 @@ int main(int argc, char **argv)
             << static_cast<long>(s.clump[i] == SphereSet::no_clump ? -1 : static_cast<long>(s.clump[i])) << '\n';
     }
     // The timed windows one after the other, on 1 thread up to all of them.
-    for (int threads = 1; threads <= max_threads; ++threads)
-    {
-      set_threads(static_cast<unsigned int>(threads));
-      // One neighbour rebuild timed on its own (binning, locality sort, pairs, history carried).
-      const auto rebuild_start = std::chrono::steady_clock::now();
-      sim->rebuild_now();
-      const double rebuild_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - rebuild_start).count();
-      const auto          start    = std::chrono::steady_clock::now();
-      const std::uint64_t before   = sim->n_neighbor_rebuilds();
-      sim->run_steps(timed);
-      const std::uint64_t rebuilds = sim->n_neighbor_rebuilds() - before;
-      const double seconds   = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double n_spheres = static_cast<double>(sim->spheres().size());
-      const double n_bodies  = static_cast<double>(bodies);
-      std::cout << "mode " << mode << " threads " << threads << " bodies " << n_bodies << " spheres " << n_spheres
-                << " dt " << dt << " timed_steps " << timed << " seconds " << seconds << " ns_per_sphere_step "
-                << 1e9 * seconds / (n_spheres * timed) << " ns_per_body_step " << 1e9 * seconds / (n_bodies * timed)
-                << " contacts_per_sphere " << static_cast<double>(sim->contacts().size()) / n_spheres
-                << " candidates_per_sphere " << static_cast<double>(sim->n_candidate_pairs()) / n_spheres
-                << " rebuilds_in_window " << rebuilds << " seconds_per_rebuild " << rebuild_seconds
-                << " bytes_per_sphere "
-                << sim->memory_consumption() / n_spheres << " agitation_10g " << after_10g
-                << " agitation_timed " << agitation(*sim, body_mass, bodies) << std::endl;
-    }
+    for (const bool adaptive : {false, true})
+      for (int threads = 1; threads <= max_threads; ++threads)
+      {
+        sim->set_adaptive_skin(adaptive);
+        set_threads(static_cast<unsigned int>(threads));
+        // One neighbour rebuild timed on its own (binning, locality sort, pairs, history carried).
+        const auto rebuild_start = std::chrono::steady_clock::now();
+        sim->rebuild_now();
+        const double rebuild_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - rebuild_start).count();
+        const auto          start    = std::chrono::steady_clock::now();
+        const std::uint64_t before   = sim->n_neighbor_rebuilds();
+        sim->run_steps(timed);
+        const std::uint64_t rebuilds = sim->n_neighbor_rebuilds() - before;
+        const double seconds   = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double n_spheres = static_cast<double>(sim->spheres().size());
+        const double n_bodies  = static_cast<double>(bodies);
+        std::cout << "mode " << mode << " skin_mode " << (adaptive ? "adaptive" : "fixed") << " threads " << threads
+                  << " bodies " << n_bodies << " spheres " << n_spheres
+                  << " dt " << dt << " timed_steps " << timed << " seconds " << seconds << " ns_per_sphere_step "
+                  << 1e9 * seconds / (n_spheres * timed) << " ns_per_body_step " << 1e9 * seconds / (n_bodies * timed)
+                  << " contacts_per_sphere " << static_cast<double>(sim->contacts().size()) / n_spheres
+                  << " candidates_per_sphere " << static_cast<double>(sim->n_candidate_pairs()) / n_spheres
+                  << " rebuilds_in_window " << rebuilds << " skin " << sim->skin() << " seconds_per_rebuild "
+                  << rebuild_seconds
+                  << " bytes_per_sphere "
+                  << sim->memory_consumption() / n_spheres << " agitation_10g " << after_10g
+                  << " agitation_timed " << agitation(*sim, body_mass, bodies) << std::endl;
+      }
   }
   catch (const std::exception &e)
   {

@@ -8,9 +8,11 @@
 # its settling alone takes about ten minutes). Figures are ns per sphere-step (and per
 # clump-step). Each pack is settled once (SETTLE steps with dashpots under tenfold gravity, a
 # quarter as many at g, still damped; see clump_pack.cc), then timed at the workload's law over
-# TIMED steps on 1 thread and on 2.
+# TIMED steps on 1 thread and on 2, with the full fixed Verlet skin and with the adaptive one.
 #
-#   bench/clump_pack.sh        (BUILD_DIR=build; N_GRAINS, SETTLE, TIMED, YADE_STEPS, DENSE)
+#   bench/clump_pack.sh        (BUILD_DIR=build; N_GRAINS, SETTLE, TIMED, YADE_STEPS, DENSE,
+#                               STATE_DIR to keep the settled packs there and reuse them in
+#                               later invocations)
 #
 # Ends with one machine-readable RESULT line.
 set -euo pipefail
@@ -30,18 +32,18 @@ trap 'rm -rf "$work"' EXIT
 
 field() { sed -n "s/.* $1 \([0-9.e+-]*\).*/\1/p"; }
 run() { # mode [yade file] -> one bench line per thread count, 1 and 2
-  OMP_NUM_THREADS=2 OMP_PROC_BIND=true "$build/bench/clump_pack_bench" "$1" "$n" "$settle" "$timed" ${2:-}
+  local state=()
+  if [[ -n ${STATE_DIR:-} ]]; then state=(STATE="$STATE_DIR/$1_${n}_$settle.h5"); fi
+  env "${state[@]}" OMP_NUM_THREADS=2 OMP_PROC_BIND=true "$build/bench/clump_pack_bench" "$1" "$n" "$settle" "$timed" ${2:-}
 }
-line() { grep " threads $1 "; }
+line() { grep " skin_mode $1 threads $2 "; } # skin mode, threads
 
-echo "clumps: settling, then 1 and 2 threads ..." >&2; c=$(run clumps "$work/pack.csv"); echo "$c"
-echo "free spheres in columns: settling, then 1 and 2 threads ..." >&2; s=$(run lattice); echo "$s"
+echo "clumps: settling, then 1 and 2 threads, fixed and adaptive skin ..." >&2; c=$(run clumps "$work/pack.csv"); echo "$c"
+echo "free spheres in columns: settling, then 1 and 2 threads, both skins ..." >&2; s=$(run lattice); echo "$s"
 if [[ ${DENSE:-0} == 1 ]]; then
-  echo "free spheres, random dense pack: settling, then 1 and 2 threads ..." >&2; run spheres
+  echo "free spheres, random dense pack: settling, then 1 and 2 threads, both skins ..." >&2; run spheres
 fi
-c1=$(echo "$c" | line 1); c2=$(echo "$c" | line 2); s1=$(echo "$s" | line 1)
-c1_ns=$(echo "$c1" | field ns_per_sphere_step); c2_ns=$(echo "$c2" | field ns_per_sphere_step)
-s1_ns=$(echo "$s1" | field ns_per_sphere_step)
+ns() { echo "$1" | line "$2" "$3" | field ns_per_sphere_step; } # output, skin mode, threads
 yade_ns=nan
 if command -v yade > /dev/null 2>&1; then
   echo "yade, 1 thread, same pack ..." >&2
@@ -49,10 +51,15 @@ if command -v yade > /dev/null 2>&1; then
   echo "$y"
   yade_ns=$(echo "$y" | field ns_per_sphere_step)
 fi
-awk -v c1="$c1_ns" -v c2="$c2_ns" -v s1="$s1_ns" -v y="$yade_ns" 'BEGIN {
-  printf "clump overhead (clump pack vs as many free spheres, 1 thread): %.2f x\n", c1 / s1
-  printf "speed-up 1 -> 2 threads: %.2f x\n", c1 / c2
-  if (y != "nan") printf "YADE / Interlock per sphere-step: %.1f x\n", y / c1
-  printf "RESULT clump_ns_1t=%.2f clump_ns_2t=%.2f sphere_ns_1t=%.2f yade_ns_1core=%s overhead=%.3f speedup_2t=%.3f ratio_vs_yade=%s\n",
-         c1, c2, s1, y, c1 / s1, c1 / c2, (y == "nan" ? "nan" : sprintf("%.2f", y / c1))
+for mode in fixed adaptive; do
+  awk -v m=$mode -v c1="$(ns "$c" $mode 1)" -v c2="$(ns "$c" $mode 2)" -v s1="$(ns "$s" $mode 1)" -v y="$yade_ns" 'BEGIN {
+    printf "%s skin: clump overhead (clump pack vs as many free spheres, 1 thread) %.2f x, speed-up 1 -> 2 threads %.2f x", m, c1 / s1, c1 / c2
+    if (y != "nan") printf ", YADE / Interlock per sphere-step %.1f x", y / c1
+    printf "\n"
+  }'
+done
+awk -v c1="$(ns "$c" adaptive 1)" -v c2="$(ns "$c" adaptive 2)" -v s1="$(ns "$s" adaptive 1)" \
+    -v f1="$(ns "$c" fixed 1)" -v g1="$(ns "$s" fixed 1)" -v y="$yade_ns" 'BEGIN {
+  printf "RESULT clump_ns_1t=%.2f clump_ns_2t=%.2f sphere_ns_1t=%.2f clump_ns_1t_fixed_skin=%.2f sphere_ns_1t_fixed_skin=%.2f yade_ns_1core=%s overhead=%.3f overhead_fixed_skin=%.3f speedup_2t=%.3f ratio_vs_yade=%s\n",
+         c1, c2, s1, f1, g1, y, c1 / s1, f1 / g1, c1 / c2, (y == "nan" ? "nan" : sprintf("%.2f", y / c1))
 }'

@@ -1,7 +1,9 @@
 // Timing driver for bench/dense_box.sh: builds the granular-box system of a .prm, runs the
 // settling steps, then times the measured steps and prints ns per particle-step. Not a test.
 //
-//   dense_box_bench FILE.prm [settle_steps=20000] [timed_steps=10000]
+//   dense_box_bench FILE.prm [settle_steps=20000] [timed_steps=10000] [fixed|adaptive]
+//
+// The last argument overrides the file's Simulation/Adaptive Verlet skin.
 
 #include <dem/granular_box.h>
 
@@ -22,7 +24,7 @@ int main(int argc, char **argv)
     dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
     if (argc < 2)
     {
-      std::cerr << "usage: dense_box_bench FILE.prm [settle_steps] [timed_steps]\n";
+      std::cerr << "usage: dense_box_bench FILE.prm [settle_steps] [timed_steps] [fixed|adaptive]\n";
       return 2;
     }
     const unsigned long settle = argc > 2 ? std::stoul(argv[2]) : 20000;
@@ -34,6 +36,16 @@ int main(int argc, char **argv)
     prm.parse_input(argv[1], "", false, false);
     interlock::dem::GranularBoxParameters parameters;
     parameters.parse(prm);
+    if (argc > 4)
+    {
+      const std::string skin = argv[4];
+      if (skin != "fixed" && skin != "adaptive")
+      {
+        std::cerr << "dense_box_bench: the skin argument is '" << skin << "'; give fixed or adaptive\n";
+        return 2;
+      }
+      parameters.simulation.adaptive_skin = skin == "adaptive";
+    }
 
     const int threads = interlock::dem::set_threads(parameters.simulation.threads);
     auto sim = interlock::dem::build_granular_box(parameters, std::filesystem::path(argv[1]).parent_path());
