@@ -58,7 +58,8 @@ namespace interlock::dem
                       "Shrink the skin, down to a tenth, at each neighbour rebuild when the spheres move "
                       "slowly, so that rebuilds come about every 50 steps: a settled or slowly sheared "
                       "pack then checks far fewer candidate pairs (the peer workload runs 28 % faster). "
-                      "The results change only at round-off.");
+                      "The results change only at round-off. Read by the granular box, specimen and "
+                      "direct shear scenarios (and so by diagnose).");
     prm.declare_entry("Output interval", "0.05", Double(0.),
                       "Simulated time between VTU snapshots (s); 0 writes only the first and last.");
     prm.declare_entry("Series interval", "0.005", Double(0.),
