@@ -180,8 +180,9 @@ int main(int argc, char **argv)
     const double dt = settings.time_step;
     const int max_threads = set_threads(0);
     const double body_mass  = free_spheres ? density * 4. / 3. * M_PI * std::pow(r_mean, 3) : m_grain;
+    const std::size_t bodies = free_spheres ? sim->spheres().size() : sim->clumps().size();
     // STATE=file: the settled pack is loaded from there when the file exists (so that two builds
-    // or settings time the same state), and saved there after settling when it does not.
+    // time the same state), and saved there after settling when it does not.
     const char *const state = std::getenv("STATE");
     double            after_10g = std::nan("");
     if (state != nullptr && std::ifstream(state).good())
@@ -202,14 +203,13 @@ int main(int argc, char **argv)
       sim->set_gravity({0., 0., -settle_gravity * g});
       sim->setup();
       sim->run_steps(settle);
-      after_10g = agitation(*sim, body_mass, free_spheres ? sim->spheres().size() : sim->clumps().size());
+      after_10g = agitation(*sim, body_mass, bodies);
       sim->set_gravity({0., 0., -g});
       sim->run_steps(settle / 4);
       if (state != nullptr)
         sim->save_state(state);
     }
-    const std::size_t bodies = free_spheres ? sim->spheres().size() : sim->clumps().size();
-    sim->set_gravity({0., 0., -g});
+    sim->set_gravity({0., 0., -g}); // the windows at g, loaded or settled (saved states hold no gravity)
     sim->set_contact_model(peer_contacts());
     if (!yade_file.empty())
     {

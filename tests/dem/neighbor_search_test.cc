@@ -33,6 +33,24 @@ namespace
           pairs.emplace(i, j);
     return pairs;
   }
+
+  /** 300 spheres (r 2–4 mm) poured into a 50 mm box with the workload's springs: falls into a
+   * heap with many sticking contacts (the history and adaptive-skin tests). */
+  GranularBoxParameters heap_parameters()
+  {
+    GranularBoxParameters p;
+    p.simulation.time_step = 1e-6;
+    p.contact.law          = "linear";
+    p.contact.sphere       = {4.82e5, 2.41e5, 0., 0., 0.5, 0.5};
+    p.contact.wall         = {4.82e5, 2.41e5, 0., 0., 0.5, 0.5};
+    p.particles.source     = "random";
+    p.particles.count      = 300;
+    p.particles.radius_min = 0.002;
+    p.particles.radius_max = 0.004;
+    p.particles.region     = {{0., 0., 0.}, {0.05, 0.05, 0.12}};
+    p.walls.box            = {{0., 0., 0.}, {0.05, 0.05, 0.12}};
+    return p;
+  }
 } // namespace
 
 // d_max/d_min = 1 (one level), 10 and 25 (the capping PSD 0.75–19 mm): same pair set as a
@@ -75,18 +93,7 @@ TEST(NeighborSearch, MatchesBruteForceForWideSizeRatios)
 // and renumbers local indices) hands every active contact's history over unchanged.
 TEST(NeighborSearch, ContactHistorySurvivesRebuildAndResort)
 {
-  GranularBoxParameters p;
-  p.simulation.time_step = 1e-6;
-  p.contact.law          = "linear";
-  p.contact.sphere       = {4.82e5, 2.41e5, 0., 0., 0.5, 0.5};
-  p.contact.wall         = {4.82e5, 2.41e5, 0., 0., 0.5, 0.5};
-  p.particles.source     = "random";
-  p.particles.count      = 300;
-  p.particles.radius_min = 0.002;
-  p.particles.radius_max = 0.004;
-  p.particles.region     = {{0., 0., 0.}, {0.05, 0.05, 0.12}};
-  p.walls.box            = {{0., 0., 0.}, {0.05, 0.05, 0.12}};
-  auto sim               = build_granular_box(p, "");
+  auto sim = build_granular_box(heap_parameters(), "");
   sim->set_sort_for_locality(false); // keep the generation order (by size, random in space)
   sim->setup();
   sim->run_steps(250000); // fallen into a heap with many sticking contacts
@@ -133,24 +140,15 @@ TEST(NeighborSearch, ContactHistorySurvivesRebuildAndResort)
 // The adaptive skin (SimulationSettings::adaptive_skin) only changes how many candidates the
 // lists carry, never which spheres touch: a settled heap continued from one saved state with
 // the full skin and with the adaptive one keeps the same contacts at every check and the same
-// positions to round-off over 10,000 steps (the rows' partner order, and so the summation order, depends on the
-// cell size), while the adaptive lists shrink to their floor of a tenth of the skin and carry
-// far fewer candidates. Saved and loaded mid-way, the adaptive run continues bitwise.
+// positions to round-off over 10,000 steps (the rows' partner order, and so the summation
+// order, depends on the cell size), while the adaptive lists shrink to their floor of a tenth
+// of the skin and carry fewer candidates. Saved and loaded mid-way, the adaptive run
+// continues bitwise.
 TEST(NeighborSearch, AdaptiveSkinKeepsEveryContactWithFewerCandidates)
 {
   auto box = [](const bool adaptive) {
-    GranularBoxParameters p;
-    p.simulation.time_step     = 1e-6;
+    GranularBoxParameters p    = heap_parameters();
     p.simulation.adaptive_skin = adaptive;
-    p.contact.law              = "linear";
-    p.contact.sphere           = {4.82e5, 2.41e5, 0., 0., 0.5, 0.5};
-    p.contact.wall             = {4.82e5, 2.41e5, 0., 0., 0.5, 0.5};
-    p.particles.source         = "random";
-    p.particles.count          = 300;
-    p.particles.radius_min     = 0.002;
-    p.particles.radius_max     = 0.004;
-    p.particles.region         = {{0., 0., 0.}, {0.05, 0.05, 0.12}};
-    p.walls.box                = {{0., 0., 0.}, {0.05, 0.05, 0.12}};
     return build_granular_box(p, "");
   };
   const std::string stem   = (std::filesystem::temp_directory_path() / "interlock_adaptive_skin_").string() +
