@@ -7,7 +7,7 @@
 // Each cost is a difference of two runs of the same spheres, so that what every sphere costs
 // (integration, neighbour-list bookkeeping) cancels:
 //   bond    = (sheet with bonds − same spheres without bonds) / (bonds × steps),
-//   contact = (lattice overlapping by 0.1 % − same lattice spaced apart beyond the skin)
+//   contact = (lattice overlapping by 1 % of a diameter − same lattice spaced apart beyond the skin)
 //             / (contacts × steps).
 // Both systems vibrate slightly (random velocities of 1 mm/s) so that nothing is at rest.
 // Best of `repeats` for each run (the machine is shared).
@@ -72,6 +72,7 @@ namespace
     SimulationSettings s;
     s.time_step = dt;
     s.gravity   = {};
+    s.skin      = 0.2e-3; // the same for both sheets (the default follows the radii)
     auto               sim   = std::make_unique<Simulation>(contacts(), s);
     const GeogridSheet sheet = build_geogrid_sheet(geogrid_preset("TG1"), 0., 0.3, 0., 0.3, 0.);
     const std::uint8_t law   = sim->add_bond_law(bond());
@@ -79,12 +80,17 @@ namespace
       add_geogrid(*sim, sheet, 800., law, 0, 0);
     else
       for (std::size_t i = 0; i < sheet.n_spheres(); ++i)
-        sim->spheres().add(i, sheet.centre[i], 0.999 * sheet.radius[i], 800.);
+        sim->spheres().add(i, sheet.centre[i], 0.5 * sheet.radius[i], 6400.); // no pairs; the same masses
     jiggle(*sim, 1);
     sim->setup();
     return sim;
   }
 
+  /**
+   * A cubic lattice of @p n³ spheres, each moving at its own constant random velocity (1 mm/s,
+   * prescribed: Motion::fixed). Free, an overlapping lattice with nothing around it flies apart
+   * within the warm-up, and what is timed is then open candidate pairs, not contacts.
+   */
   std::unique_ptr<Simulation> lattice(const int n, const double spacing, const double r, const double dt)
   {
     SimulationSettings s;
@@ -98,6 +104,8 @@ namespace
         for (int k = 0; k < n; ++k)
           sim->spheres().add(id++, {i * spacing, j * spacing, k * spacing}, r, 800.);
     jiggle(*sim, 2);
+    for (std::size_t i = 0; i < sim->spheres().size(); ++i)
+      sim->spheres().fix(i, sim->spheres().velocity[i]);
     sim->setup();
     return sim;
   }
@@ -125,16 +133,29 @@ int main(int argc, char **argv)
   const double t_bonded = seconds_per_step(*bonded, steps, repeats);
   const double t_free   = seconds_per_step(*unbonded, steps, repeats);
   const double n_bonds  = static_cast<double>(bonded->bonds().size());
+  if (unbonded->n_candidate_pairs() != 0 || bonded->n_candidate_pairs() != 0)
+  {
+    std::fprintf(stderr, "bond_cost: the sheets have candidate pairs (%zu bonded, %zu unbonded): their cost would "
+                 "enter the bond's\n", bonded->n_candidate_pairs(), unbonded->n_candidate_pairs());
+    return 1;
+  }
   const double bond_ns  = 1e9 * (t_bonded - t_free) / n_bonds;
 
   const int    n = 16; // 4096 spheres
   const double r = 0.8e-3;
-  auto         touching = lattice(n, 2. * r * (1. - 1e-3), r, dt);
+  auto         touching = lattice(n, 2. * r * (1. - 1e-2), r, dt);
   auto         apart    = lattice(n, 3. * r, r, dt);
   const double n_contacts = static_cast<double>(touching->contacts().size());
   const double t_touch    = seconds_per_step(*touching, steps, repeats);
   const double t_apart    = seconds_per_step(*apart, steps, repeats);
   const double contact_ns = 1e9 * (t_touch - t_apart) / n_contacts;
+  if (touching->contacts().size() != n_contacts || !apart->contacts().empty())
+  {
+    std::fprintf(stderr, "bond_cost: the lattice's contacts changed during the runs (%zu of %.0f touching, %zu apart):"
+                 " the contact cost would not be a contact's; shorten STEPS\n", touching->contacts().size(),
+                 n_contacts, apart->contacts().size());
+    return 1;
+  }
 
   std::printf("bond_cost spheres %zu bonds %.0f steps %d ns_per_bond_step %.2f sheet_ns_per_sphere_step %.2f "
               "unbonded_ns_per_sphere_step %.2f\n",
