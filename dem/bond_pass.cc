@@ -1,8 +1,9 @@
 // The bond pass of the force computation: every bond's load from the relative motion of its
 // spheres, then the breakage of those that reached their strength. In a file of its own so
 // that it can be compiled with -fno-math-errno (dem/CMakeLists.txt): with the errno branch of
-// std::sqrt the loop over bonds does not vectorise. The file calls no other math function, so
-// the flag cannot route anything through libmvec (whose last bits differ from libm's).
+// std::sqrt the loop over bonds does not vectorise. The loop calls no other math function, so
+// the flag cannot route anything through libmvec (whose last bits differ from libm's); the
+// breakage after it calls log1p (a softening bond's energy) as a plain scalar libm call.
 
 #include <dem/simulation.h>
 
@@ -74,7 +75,7 @@ namespace interlock::dem
         BondLoad            load;
         const bool was_bonded = bonds_.intact[k] != 0;
         break_bond_parts(bond_breaks_[k], bond_laws_[bonds_.law[k]], bonds_.section[k],
-                         norm(dx) - bonds_.rest_length[k], c, state, bonds_.intact[k], released);
+                         norm(dx) - bonds_.rest_length[k], bonds_.rest_length[k], c, state, bonds_.intact[k], released);
         unbonded |= was_bonded && bonds_.intact[k] == 0;
         bond_step<false>(c, dx, v[j] - v[i], omega[i], omega[j], bonds_.rest_length[k], dt, state, load);
         bonds_.coefficients.set(k, c);

@@ -17,11 +17,12 @@ namespace interlock::dem
       const BondState     st  = bonds.state[k];
       const double        d   = norm(x[bonds.b[k]] - x[bonds.a[k]]);
       const double        stretch = d - bonds.rest_length[k];
+      const double        soften  = softening_factor(stretch, softening_inverse_length(law, bonds.rest_length[k]));
       BondReport          r{};
       r.strain = stretch / bonds.rest_length[k];
       if (bonds.intact[k] & parallel_intact)
       {
-        const double fn = law.normal_stiffness * bonds.section[k].area * stretch;
+        const double fn = law.normal_stiffness * bonds.section[k].area * stretch * soften;
         double       sigma, tau;
         parallel_bond_stresses(bonds.section[k], st, fn, law.moment_contribution, sigma, tau);
         r.normal_force += fn;
@@ -31,7 +32,7 @@ namespace interlock::dem
         r.bending_moment  = norm(st.bending_moment);
       }
       if (bonds.intact[k] & contact_intact)
-        r.normal_force += law.contact_normal_stiffness * stretch;
+        r.normal_force += law.contact_normal_stiffness * stretch * soften;
       r.shear_force = norm(st.shear_force + st.contact_shear_force);
       out[k]        = r;
     }

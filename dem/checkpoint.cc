@@ -20,7 +20,8 @@ namespace interlock::dem
 
   namespace
   {
-    constexpr int format_version = 4; // 2: bonds; 3: rolling moments in the contact memory; 4: adaptive skin
+    // 2: bonds; 3: rolling moments in the contact memory; 4: adaptive skin; 5: softening bond laws
+    constexpr int format_version = 5;
 
     template <typename T>
     hid_t h5_type()
@@ -532,7 +533,8 @@ namespace interlock::dem
     bonds_.coefficients.resize(n_bonds); // every record is set below
     for (std::size_t k = 0; k < n_bonds; ++k)
       bonds_.coefficients.set(k, intact_coefficients(BondCoefficients::of(bond_laws_[bonds_.law[k]], bonds_.section[k],
-                                                                          s.radius[bonds_.a[k]], s.radius[bonds_.b[k]]),
+                                                                          s.radius[bonds_.a[k]], s.radius[bonds_.b[k]],
+                                                                          bonds_.rest_length[k]),
                                                      bonds_.intact[k]));
     std::vector<std::uint32_t> attached_sphere, attached_wall;
     f.read("attached/sphere", attached_sphere);

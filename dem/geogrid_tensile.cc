@@ -126,6 +126,11 @@ namespace interlock::dem
                       Patterns::Double(0.), "Contact bond tensile strength (N); 0: unbreakable.");
     prm.declare_entry("Contact bond shear strength", dealii::Utilities::to_string(seed.contact_shear_strength),
                       Patterns::Double(0.), "Contact bond shear strength (N); 0: unbreakable.");
+    prm.declare_entry("Softening strain", "0", Patterns::Double(0.),
+                      "epsilon_r: the normal forces of both parts soften in tension as "
+                      "k delta / (1 + delta / (epsilon_r d0)), d0 the bond's rest length (the secant "
+                      "stiffness halves at a bond strain epsilon_r); 0: linear (Potyondy & Cundall). "
+                      "The tensile calibration fits it when its targets bend over.");
     prm.leave_subsection();
   }
 
@@ -143,6 +148,7 @@ namespace interlock::dem
     custom.contact_shear_stiffness  = prm.get_double("Contact bond shear stiffness");
     custom.contact_normal_strength  = strength_or_infinite(prm.get_double("Contact bond normal strength"));
     custom.contact_shear_strength   = strength_or_infinite(prm.get_double("Contact bond shear strength"));
+    custom.softening_strain         = strength_or_infinite(prm.get_double("Softening strain")); // 0: linear
     prm.leave_subsection();
     AssertThrow(custom.radius_multiplier > 0., ExcMessage("Bond/Radius multiplier must be > 0."));
     AssertThrow(law().has_parallel_bond() || law().has_contact_bond(),
@@ -186,6 +192,12 @@ namespace interlock::dem
                       "failing as one material; the fit then scales all strengths together. 'as given': "
                       "keep the ratio of subsection Bond (the seed's Table 1 breaks the parallel bond "
                       "at a fifth of the contact bond's separation).");
+    prm.declare_entry("Calibrate softening", "true", Patterns::Bool(),
+                      "Calibration only. true: when the targets bend over (their secant stiffness "
+                      "falls with strain), fit the hyperbola T = K e / (1 + e / e_r) through them and "
+                      "fit Bond/Softening strain with the stiffness so that the strip follows it; "
+                      "false, or targets on a straight line: linear bonds through the least-squares "
+                      "line of the targets.");
     prm.leave_subsection();
   }
 
@@ -205,6 +217,7 @@ namespace interlock::dem
     target_ultimate  = 1e3 * prm.get_double("Target ultimate");
     calibration_runs = static_cast<unsigned int>(prm.get_integer("Calibration runs"));
     equal_breaking_separation = prm.get("Parallel bond strength") == "equal breaking separation";
+    calibrate_softening       = prm.get_bool("Calibrate softening");
     const std::string curve = prm.get("Target curve");
     prm.leave_subsection();
 
@@ -429,7 +442,9 @@ namespace interlock::dem
       if (bonds.intact[k] & contact_intact)
       {
         const double stretch = reports[k].strain * bonds.rest_length[k];
-        r = std::min(r, std::max(b.contact_normal_stiffness * stretch / b.contact_normal_strength,
+        const double fn      = b.contact_normal_stiffness * stretch *
+                          softening_factor(stretch, softening_inverse_length(b, bonds.rest_length[k]));
+        r = std::min(r, std::max(fn / b.contact_normal_strength,
                                  norm(bonds.state[k].contact_shear_force) / b.contact_shear_strength));
       }
       curve.max_stress_ratio = std::max(curve.max_stress_ratio, r);
@@ -476,6 +491,44 @@ namespace interlock::dem
       return s.str();
     }
 
+    /** T = K e / (1 + e/ε_r): initial stiffness K (N/m) and softening strain ε_r (infinite: a line). */
+    struct Hyperbola
+    {
+      double initial_stiffness = 0.;
+      double softening_strain  = infinity;
+    };
+
+    /**
+     * The hyperbola through @p points (strain, N/m) by least squares on e/T = 1/K + e/(K ε_r),
+     * a straight line in e. ε_r is infinite when the points do not bend over (ε_r above 1e6 × the
+     * largest strain counts as straight); K is 0 when no hyperbola fits (intercept ≤ 0).
+     */
+    Hyperbola fit_hyperbola(const std::vector<std::pair<double, double>> &points)
+    {
+      double n = 0., se = 0., sy = 0., see = 0., sey = 0., e_max = 0.;
+      for (const auto &[e, t] : points)
+      {
+        const double y = e / t;
+        n += 1.;
+        se += e;
+        sy += y;
+        see += e * e;
+        sey += e * y;
+        e_max = std::max(e_max, e);
+      }
+      const double det   = n * see - se * se;
+      const double slope = det > 1e-12 * n * see ? (n * sey - se * sy) / det : 0.;
+      const double icept = (sy - slope * se) / n;
+      Hyperbola    h;
+      if (icept > 0.)
+      {
+        h.initial_stiffness = 1. / icept;
+        if (slope * e_max > 1e-6 * icept)
+          h.softening_strain = icept / slope;
+      }
+      return h;
+    }
+
     /** Scale stiffnesses by @p k and strengths by @p s. */
     ParallelBond scaled(ParallelBond b, const double k, const double s)
     {
@@ -506,6 +559,7 @@ namespace interlock::dem
           << "  set Contact bond shear stiffness = " << fmt(b.contact_shear_stiffness, "%.6g") << "\n"
           << "  set Contact bond normal strength = " << fmt(strength_for_prm(b.contact_normal_strength), "%.6g") << "\n"
           << "  set Contact bond shear strength = " << fmt(strength_for_prm(b.contact_shear_strength), "%.6g") << "\n"
+          << "  set Softening strain = " << fmt(strength_for_prm(b.softening_strain), "%.6g") << "\n"
           << "end\n";
     }
   } // namespace
@@ -534,24 +588,51 @@ namespace interlock::dem
                                  progress);
       else
       {
-        // Least-squares line through the origin of the targets: a bond law is linear up to
-        // breakage, so this is the best it can do for a curved data sheet.
+        // Targets that bend over: the hyperbola through them, followed by softening bonds.
+        // Otherwise (or without Calibrate softening) the least-squares line through the origin:
+        // linear bonds, the best they can do for a curved data sheet.
         double num = 0., den = 0., e_max = 0.;
+        std::set<double> strains;
         for (const auto &[e, t] : test.target_curve)
         {
           num += e * t;
           den += e * e;
           e_max = std::max(e_max, e);
+          strains.insert(e);
         }
-        const double j_target = num / den;
+        const Hyperbola target = fit_hyperbola(test.target_curve);
+        const bool      soften = test.calibrate_softening && strains.size() >= 2 && target.initial_stiffness > 0. &&
+                            std::isfinite(target.softening_strain);
+        const double j_target = soften ? target.initial_stiffness : num / den;
         if (test.target_ultimate > 0.)
-          AssertThrow(test.target_ultimate / j_target < 0.8 * test.max_strain,
+        {
+          // The strain at which the target law reaches the ultimate (the hyperbola's asymptote
+          // is K e_r).
+          const double asymptote = soften ? j_target * target.softening_strain : infinity;
+          AssertThrow(test.target_ultimate < 0.95 * asymptote,
                       ExcMessage("Tensile test: the target ultimate " + fmt(1e-3 * test.target_ultimate, "%.4g") +
-                                 " kN/m is reached at about " + fmt(100. * test.target_ultimate / j_target, "%.4g") +
-                                 " % strain by the fitted stiffness; raise Tensile test/Maximum strain above " +
-                                 fmt(1.3 * test.target_ultimate / j_target, "%.4g") + "."));
-        calibration << "calibration: target stiffness " << fmt(1e-3 * j_target, "%.4g")
-                    << " kN/m (least squares through the target points), target ultimate "
+                                 " kN/m lies above the " + fmt(1e-3 * asymptote, "%.4g") +
+                                 " kN/m that the hyperbola through Tensile test/Target curve tends to; give "
+                                 "targets that bend over less, or set Calibrate softening = false."));
+          const double e_ult = soften ? test.target_ultimate / (j_target - test.target_ultimate / target.softening_strain) :
+                                        test.target_ultimate / j_target;
+          AssertThrow(e_ult < 0.8 * test.max_strain,
+                      ExcMessage("Tensile test: the target ultimate " + fmt(1e-3 * test.target_ultimate, "%.4g") +
+                                 " kN/m is reached at about " + fmt(100. * e_ult, "%.4g") +
+                                 " % strain by the fitted law; raise Tensile test/Maximum strain above " +
+                                 fmt(1.3 * e_ult, "%.4g") + "."));
+        }
+        if (soften)
+        {
+          calibration << "calibration: target T = K e / (1 + e / e_r) through the target points, K "
+                      << fmt(1e-3 * j_target, "%.4g") << " kN/m, e_r " << fmt(target.softening_strain, "%.4g");
+          if (!std::isfinite(law.softening_strain))
+            law.softening_strain = target.softening_strain; // first guess: a bond strains as the strip
+        }
+        else
+          calibration << "calibration: target stiffness " << fmt(1e-3 * j_target, "%.4g")
+                      << " kN/m (least squares through the target points)";
+        calibration << ", target ultimate "
                     << (test.target_ultimate > 0. ? fmt(1e-3 * test.target_ultimate, "%.4g") + " kN/m" : "none") << "\n";
         if (test.equal_breaking_separation && law.has_parallel_bond() && law.has_contact_bond())
         {
@@ -569,7 +650,20 @@ namespace interlock::dem
           // Each run rewrites the snapshots: the last one's stay.
           curve = run_tensile_test(g, prm.geogrid.density, law, contacts, test, prm.simulation.time_step_safety, dir,
                                    progress);
-          const double j   = curve.initial_stiffness(e_max);
+          double j = curve.initial_stiffness(e_max), soft_scale = 1.;
+          if (soften)
+          {
+            std::vector<std::pair<double, double>> simulated;
+            for (const double e : strains)
+              simulated.emplace_back(e, curve.force_at(e));
+            AssertThrow(std::all_of(simulated.begin(), simulated.end(), [](const auto &p) { return p.second > 0.; }),
+                        ExcMessage("Tensile test: the strip carries no force at a target strain (it broke before, "
+                                   "or the test stopped); raise the bond strengths or Tensile test/Maximum strain."));
+            const Hyperbola h = fit_hyperbola(simulated);
+            j                 = h.initial_stiffness;
+            // A strip that does not bend over needs more softening: halve e_r.
+            soft_scale = std::isfinite(h.softening_strain) ? target.softening_strain / h.softening_strain : 0.5;
+          }
           AssertThrow(j > 0., ExcMessage("Tensile test: the strip broke before the first target strain; "
                                          "lower Tensile test/Record interval or raise the bond strengths."));
           const double k_scale = j_target / j;
@@ -587,19 +681,24 @@ namespace interlock::dem
           }
           calibration << "  run " << run << ": initial stiffness " << fmt(1e-3 * j, "%.4g") << " kN/m, ultimate "
                       << fmt(1e-3 * curve.ultimate, "%.4g") << " kN/m" << (curve.ruptured ? "" : " (no rupture)")
-                      << " -> stiffness x " << fmt(k_scale, "%.4g") << ", strength x " << fmt(s_scale, "%.4g") << "\n";
+                      << " -> stiffness x " << fmt(k_scale, "%.4g") << ", strength x " << fmt(s_scale, "%.4g");
+          if (soften)
+            calibration << ", softening strain " << fmt(law.softening_strain, "%.4g") << " x " << fmt(soft_scale, "%.4g");
+          calibration << "\n";
           log << calibration.str().substr(calibration.str().rfind("  run"));
           converged = std::abs(k_scale - 1.) < 0.01 && std::abs(s_scale - 1.) < 0.01 &&
-                      (test.target_ultimate == 0. || curve.ruptured);
+                      std::abs(soft_scale - 1.) < 0.01 && (test.target_ultimate == 0. || curve.ruptured);
           if (converged)
             break;
           if (last_run)
             break;
           law = scaled(law, k_scale, s_scale);
+          law.softening_strain *= soft_scale;
         }
-        calibration << (converged ? "  converged: stiffness and ultimate within 1 %\n" :
+        calibration << (converged ? std::string("  converged: stiffness") + (soften ? ", softening" : "") +
+                                      " and ultimate within 1 %\n" :
                                     "  NOT converged within Tensile test/Calibration runs; the last law is written\n");
-        // What a linear bond cannot do: the data sheet's curve bends over.
+        // The strip against every target (a linear bond cannot follow a data sheet that bends over).
         std::ofstream cal(fs::path(dir) / "calibration.csv");
         cal << "# target against the calibrated strip; force in kN/m\nstrain,target_kN_per_m,simulated_kN_per_m,"
                "relative_error\n";

@@ -74,6 +74,9 @@ namespace interlock::dem
     /// Calibration: set the parallel bond's strengths so that both parts of a bond break at
     /// the same separation (with_equal_breaking_separation) before fitting; false: as given.
     bool equal_breaking_separation = true;
+    /// Calibration: fit Bond/Softening strain too when the targets bend over (their secant
+    /// stiffness falls with strain); false: linear bonds through the least-squares line.
+    bool calibrate_softening = true;
 
     static void declare(dealii::ParameterHandler &prm);
     void        parse(dealii::ParameterHandler &prm);

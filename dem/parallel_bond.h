@@ -3,6 +3,7 @@
 
 #include <dem/vec3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -28,6 +29,13 @@ namespace interlock::dem
    *
    * While either part holds, the pair has no ordinary contact; when both have broken, the two
    * spheres interact through the contact law like any other pair.
+   *
+   * Optionally the normal forces of both parts soften in tension (an extension of ours, not of
+   * Potyondy & Cundall): F_n = k δ / (1 + δ/(ε_r d₀)) for a stretch δ > 0 of a bond of rest
+   * length d₀, linear in compression. The hyperbola gives the concave load–strain curve of a
+   * polymer geogrid rib with two parameters, the initial stiffness k and the softening strain
+   * ε_r (the secant stiffness halves at δ/d₀ = ε_r). It is elastic: unloading retraces it, and
+   * the bond's energy is its integral (normal_spring_energy()).
    */
   struct ParallelBond
   {
@@ -42,6 +50,8 @@ namespace interlock::dem
     double contact_shear_stiffness  = 0.; ///< N/m
     double contact_normal_strength  = std::numeric_limits<double>::infinity(); ///< N, tension
     double contact_shear_strength   = std::numeric_limits<double>::infinity(); ///< N
+
+    double softening_strain = std::numeric_limits<double>::infinity(); ///< ε_r > 0; infinite: linear
 
     bool has_parallel_bond() const { return normal_stiffness > 0. || shear_stiffness > 0.; }
     bool has_contact_bond() const { return contact_normal_stiffness > 0. || contact_shear_stiffness > 0.; }
@@ -67,6 +77,33 @@ namespace interlock::dem
       matched(b.normal_stiffness, b.contact_normal_stiffness, b.contact_normal_strength, b.tensile_strength);
     b.shear_strength = matched(b.shear_stiffness, b.contact_shear_stiffness, b.contact_shear_strength, b.shear_strength);
     return b;
+  }
+
+  /** 1/(ε_r d₀) of a bond of rest length @p rest_length (1/m); 0 for a linear (non-softening) law. */
+  inline double softening_inverse_length(const ParallelBond &law, const double rest_length)
+  {
+    return std::isfinite(law.softening_strain) ? 1. / (law.softening_strain * rest_length) : 0.;
+  }
+
+  /** The factor 1/(1 + δ/(ε_r d₀)) on the normal forces at stretch @p stretch (1 in compression). */
+  [[gnu::always_inline]] inline double softening_factor(const double stretch, const double inv_softening_length)
+  {
+    return 1. / (1. + std::max(stretch, 0.) * inv_softening_length);
+  }
+
+  /**
+   * Elastic energy of a normal spring of initial stiffness @p k (N/m) at stretch @p stretch:
+   * ½ k δ², or in tension with softening k L² (x − ln(1 + x)), x = δ/L, L = 1/@p inv_length
+   * (the integral of k δ/(1 + δ/L)). The series for small x keeps the difference exact.
+   */
+  inline double normal_spring_energy(const double k, const double stretch, const double inv_length)
+  {
+    const double x = stretch * inv_length;
+    if (stretch <= 0. || inv_length == 0.)
+      return 0.5 * k * stretch * stretch;
+    const double l = 1. / inv_length;
+    const double g = x < 1e-3 ? x * x * (0.5 - x * (1. / 3. - x * (0.25 - 0.2 * x))) : x - std::log1p(x);
+    return k * l * l * g;
   }
 
   /** The cross-section of a parallel bond between spheres of radii @p ra, @p rb (m). */
@@ -96,8 +133,11 @@ namespace interlock::dem
     double inv_area, bend_factor, twist_factor;    ///< 1/A, β R̄/I, β R̄/J (SI)
     double tensile_strength, shear_strength;       ///< Pa; infinite: never breaks
     double contact_normal_strength, contact_shear_strength; ///< N; infinite: never breaks
+    double inv_softening_length;                   ///< 1/(ε_r d₀) (1/m); 0: linear
 
-    static BondCoefficients of(const ParallelBond &law, const BondSection &s, const double ra, const double rb)
+    /** Of a bond of law @p law and section @p s between spheres of radii @p ra, @p rb, rest length @p rest_length. */
+    static BondCoefficients of(const ParallelBond &law, const BondSection &s, const double ra, const double rb,
+                               const double rest_length)
     {
       BondCoefficients c;
       c.kn_area      = law.normal_stiffness * s.area;
@@ -114,6 +154,7 @@ namespace interlock::dem
       c.shear_strength          = law.shear_strength;
       c.contact_normal_strength = law.contact_normal_strength;
       c.contact_shear_strength  = law.contact_shear_strength;
+      c.inv_softening_length    = softening_inverse_length(law, rest_length);
       return c;
     }
   };
@@ -161,7 +202,7 @@ namespace interlock::dem
   template <>
   struct Columns<BondCoefficients>
   {
-    static constexpr std::size_t width = 14;
+    static constexpr std::size_t width = 15;
 
     [[gnu::always_inline]] static BondCoefficients load(const double *p, const std::ptrdiff_t s, const std::ptrdiff_t k)
     {
@@ -181,6 +222,7 @@ namespace interlock::dem
       c.shear_strength          = q[11 * s];
       c.contact_normal_strength = q[12 * s];
       c.contact_shear_strength  = q[13 * s];
+      c.inv_softening_length    = q[14 * s];
       return c;
     }
 
@@ -202,6 +244,7 @@ namespace interlock::dem
       q[11 * s]   = c.shear_strength;
       q[12 * s]   = c.contact_normal_strength;
       q[13 * s]   = c.contact_shear_strength;
+      q[14 * s]   = c.inv_softening_length;
     }
   };
 
@@ -287,13 +330,16 @@ namespace interlock::dem
     tau   = norm(state.shear_force) / s.area + beta * std::abs(state.twisting_moment) * s.radius / s.polar;
   }
 
-  /** Elastic energy of the parallel-bond part (J): ½ F²/k for each of its forces and moments. */
-  inline double parallel_part_energy(const ParallelBond &law, const BondSection &s,
-                                     const BondState &state, const double stretch)
+  /**
+   * Elastic energy of the parallel-bond part (J): ½ F²/k for each of its shear forces and
+   * moments, and normal_spring_energy() for its normal force.
+   */
+  inline double parallel_part_energy(const ParallelBond &law, const BondSection &s, const BondState &state,
+                                     const double stretch, const double rest_length)
   {
     double e = 0.;
     if (law.normal_stiffness > 0.)
-      e += 0.5 * law.normal_stiffness * s.area * stretch * stretch +
+      e += normal_spring_energy(law.normal_stiffness * s.area, stretch, softening_inverse_length(law, rest_length)) +
            0.5 * norm_square(state.bending_moment) / (law.normal_stiffness * s.inertia);
     if (law.shear_stiffness > 0.)
       e += 0.5 * norm_square(state.shear_force) / (law.shear_stiffness * s.area) +
@@ -302,22 +348,23 @@ namespace interlock::dem
   }
 
   /** Elastic energy of the contact-bond part (J). */
-  inline double contact_part_energy(const ParallelBond &law, const BondState &state, const double stretch)
+  inline double contact_part_energy(const ParallelBond &law, const BondState &state, const double stretch,
+                                    const double rest_length)
   {
     double e = 0.;
     if (law.contact_normal_stiffness > 0.)
-      e += 0.5 * law.contact_normal_stiffness * stretch * stretch;
+      e += normal_spring_energy(law.contact_normal_stiffness, stretch, softening_inverse_length(law, rest_length));
     if (law.contact_shear_stiffness > 0.)
       e += 0.5 * norm_square(state.contact_shear_force) / law.contact_shear_stiffness;
     return e;
   }
 
-  /** Elastic energy held by a bond's intact parts (J). */
+  /** Elastic energy held by a bond's intact parts (J), at @p stretch = d − d₀, d₀ = @p rest_length. */
   inline double bond_energy(const ParallelBond &law, const BondSection &s, const BondState &state,
-                            const double stretch, const std::uint8_t intact)
+                            const double stretch, const double rest_length, const std::uint8_t intact)
   {
-    return ((intact & parallel_intact) ? parallel_part_energy(law, s, state, stretch) : 0.) +
-           ((intact & contact_intact) ? contact_part_energy(law, state, stretch) : 0.);
+    return ((intact & parallel_intact) ? parallel_part_energy(law, s, state, stretch, rest_length) : 0.) +
+           ((intact & contact_intact) ? contact_part_energy(law, state, stretch, rest_length) : 0.);
   }
 
   /** Bit flags of the parts that reach their strength in bond_step(). */
@@ -376,8 +423,9 @@ namespace interlock::dem
 
     // σ̄ = F_n/A + β R̄|M_b|/I ≥ σ̄_c and τ̄ = |F_s|/A + β R̄|M_t|/J ≥ τ̄_c, compared squared
     // (no root): each side is a sum of non-negative terms once the other is moved over.
-    const double fn_parallel  = c.kn_area * stretch;
-    const double fn_contact   = c.contact_kn * stretch;
+    const double soften       = softening_factor(stretch, c.inv_softening_length); // 1 for a linear law
+    const double fn_parallel  = c.kn_area * stretch * soften;
+    const double fn_contact   = c.contact_kn * stretch * soften;
     const double tension_left = c.tensile_strength - fn_parallel * c.inv_area;
     const double shear_left   = c.shear_strength - c.twist_factor * std::abs(state.twisting_moment);
     const bool   parallel     = (tension_left <= 0.) | (shear_left <= 0.) |
@@ -421,19 +469,19 @@ namespace interlock::dem
    * bond_step<false>() afterwards for the load without them.
    */
   inline void break_bond_parts(const int breaks, const ParallelBond &law, const BondSection &s,
-                               const double stretch, BondCoefficients &c, BondState &state,
-                               std::uint8_t &intact, double &released)
+                               const double stretch, const double rest_length, BondCoefficients &c,
+                               BondState &state, std::uint8_t &intact, double &released)
   {
     if ((breaks & parallel_breaks) && (intact & parallel_intact))
     {
-      released += parallel_part_energy(law, s, state, stretch);
+      released += parallel_part_energy(law, s, state, stretch, rest_length);
       state.shear_force = state.bending_moment = Vec3{};
       state.twisting_moment = 0.;
       intact &= ~parallel_intact;
     }
     if ((breaks & contact_breaks) && (intact & contact_intact))
     {
-      released += contact_part_energy(law, state, stretch);
+      released += contact_part_energy(law, state, stretch, rest_length);
       state.contact_shear_force = Vec3{};
       intact &= ~contact_intact;
     }

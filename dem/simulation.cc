@@ -317,6 +317,9 @@ namespace interlock::dem
     positive(law.shear_strength, "Shear strength");
     positive(law.contact_normal_strength, "Contact bond normal strength");
     positive(law.contact_shear_strength, "Contact bond shear strength");
+    AssertThrow(law.softening_strain > 0. && !std::isnan(law.softening_strain),
+                ExcMessage("Bond/Softening strain must be > 0 (infinite: linear), got " + fmt(law.softening_strain) +
+                           "."));
     AssertThrow(law.moment_contribution >= 0. && law.moment_contribution <= 1.,
                 ExcMessage("Bond/Moment contribution must lie in [0, 1], got " + fmt(law.moment_contribution) + "."));
     AssertThrow(law.has_parallel_bond() || law.has_contact_bond(),
@@ -329,7 +332,8 @@ namespace interlock::dem
         bonds_.section[k] = BondSection::of(law.radius_multiplier, spheres_.radius[bonds_.a[k]], spheres_.radius[bonds_.b[k]]);
         bonds_.coefficients.set(k, intact_coefficients(BondCoefficients::of(law, bonds_.section[k],
                                                                              spheres_.radius[bonds_.a[k]],
-                                                                             spheres_.radius[bonds_.b[k]]),
+                                                                             spheres_.radius[bonds_.b[k]],
+                                                                             bonds_.rest_length[k]),
                                                         bonds_.intact[k]));
       }
     if (is_set_up_)
@@ -364,7 +368,7 @@ namespace interlock::dem
     bonds_.section.push_back(
       BondSection::of(bond_laws_[law].radius_multiplier, spheres_.radius[i], spheres_.radius[j]));
     bonds_.coefficients.push_back(intact_coefficients(
-      BondCoefficients::of(bond_laws_[law], bonds_.section.back(), spheres_.radius[i], spheres_.radius[j]), intact));
+      BondCoefficients::of(bond_laws_[law], bonds_.section.back(), spheres_.radius[i], spheres_.radius[j], d), intact));
     bonds_.rest_length.push_back(d);
     BondState state;
     state.normal = (1. / d) * (spheres_.position[j] - spheres_.position[i]);
@@ -1498,7 +1502,7 @@ namespace interlock::dem
         b.bond_elastic += bond_energy(bond_laws_[bonds_.law[k]], bonds_.section[k], bonds_.state[k],
                                       norm(spheres_.position[bonds_.b[k]] - spheres_.position[bonds_.a[k]]) -
                                         bonds_.rest_length[k],
-                                      bonds_.intact[k]);
+                                      bonds_.rest_length[k], bonds_.intact[k]);
     b.released_by_breakage = released_by_breakage_;
     for (std::size_t c = 0; c < clumps_.size(); ++c)
     {

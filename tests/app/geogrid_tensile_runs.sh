@@ -72,6 +72,21 @@ check "calibrated parallel and contact bonds break at the same separation" awk -
   END { exit !(cn > 0 && cs > 0 && off(sn / kn, fn / cn) < 1e-5 && off(ss / ks, fs / cs) < 1e-5) }' \
   "$work/split/calibrated_bond.prm"
 
+# Targets that bend over (250 kN/m secant at 1 %, 225 at 2 %): the calibration fits the
+# hyperbola through them (K = 281.25 kN/m, printed 281.3; e_r = 0.08) and the bonds' softening strain with the
+# stiffness; the strip then passes through both targets (3 %, as above) and the fitted Bond
+# subsection carries the softening strain.
+prm=$(make_prm soft "s|0.01:2.5, 0.02:5.0|0.01:2.5, 0.02:4.5|; s|set Calibration runs = 3|set Calibration runs = 5|")
+"$exe" "$prm" > "$work/soft.log" 2>&1
+check "calibration with softening exits 0" test $? -eq 0
+check "softening calibration converged" grep -q "converged: stiffness, softening" "$work/soft/summary.txt"
+check "softening target hyperbola K 281.3 kN/m, e_r 0.08" grep -q "K 281.3 kN/m, e_r 0.08," "$work/soft/summary.txt"
+check "softening strip within 3 % of both targets" awk -F, \
+  '/^[0-9]/ { e = $4 < 0 ? -$4 : $4; if (e > 0.03) bad = 1; n++ } END { exit bad || n != 2 }' "$work/soft/calibration.csv"
+check "calibrated_bond.prm carries the softening strain" \
+  awk -F' = ' '/Softening strain/ { e = $2 + 0 } END { exit !(e > 0.04 && e < 0.16) }' "$work/soft/calibrated_bond.prm"
+check "the straight targets kept linear bonds" grep -q "set Softening strain = 0$" "$work/ok/calibrated_bond.prm"
+
 prm=$(make_prm badcurve "s|0.01:2.5, 0.02:5.0|0.01-2.5|")
 "$exe" "$prm" > "$work/badcurve.log" 2>&1
 rc=$?

@@ -346,9 +346,11 @@ TEST(ParallelBond, EqualBreakingSeparationBreaksBothPartsTogether)
 TEST(ParallelBond, SavedBondsContinueBitwise)
 {
   auto make = [](Simulation &sim) {
-    build_chain(sim, 8, bond_law());
+    ParallelBond law     = bond_law();
+    law.softening_strain = 1e-6; // stretched below, so the saved law's softening acts
+    build_chain(sim, 8, law);
     for (std::size_t i = 1; i < sim.spheres().size(); ++i)
-      sim.spheres().velocity[i] = {0., 1e-3 * i, 2e-3 * i};
+      sim.spheres().velocity[i] = {1e-4 * i, 1e-3 * i, 2e-3 * i};
   };
   const std::string path = (std::filesystem::temp_directory_path() / "interlock_bond_state.h5").string();
   Simulation        a(contact_model(), settings(2e-8));
@@ -365,6 +367,7 @@ TEST(ParallelBond, SavedBondsContinueBitwise)
   ASSERT_EQ(a.bonds().size(), b.bonds().size());
   for (std::size_t i = 0; i < a.spheres().size(); ++i)
   {
+    EXPECT_EQ(a.spheres().position[i].x, b.spheres().position[i].x);
     EXPECT_EQ(a.spheres().position[i].z, b.spheres().position[i].z);
     EXPECT_EQ(a.spheres().angular_velocity[i].y, b.spheres().angular_velocity[i].y);
   }
@@ -373,6 +376,89 @@ TEST(ParallelBond, SavedBondsContinueBitwise)
 }
 
 // User errors name the entry.
+// The softening extension: F_n = k δ / (1 + δ/(ε_r d₀)) in tension, linear in compression, on
+// both parts. Pulled quasi-statically, the force follows the hyperbola to round-off and the
+// bond energy equals the work of the force (trapezoids of the imposed motion, error O(h²));
+// released from rest at a stretch, the free sphere turns at the stretch where the hyperbola's
+// energy equals its kinetic energy at the rest length (solved here by bisection), and kinetic +
+// bond energy stay constant.
+TEST(ParallelBond, SofteningBondFollowsItsHyperbolaAndConservesEnergy)
+{
+  ParallelBond law = bond_law();
+  law.contact_normal_stiffness = 5e5; // N/m, beside k̄_n A = 2.0e6
+  law.softening_strain         = 0.05;
+  const BondSection s  = BondSection::of(law.radius_multiplier, radius, radius);
+  const double      k  = law.normal_stiffness * s.area + law.contact_normal_stiffness;
+  const double      d0 = 2. * radius, l = law.softening_strain * d0;
+  {
+    // B pulled to 2 ε_r d₀ at constant speed, then pushed back to −0.2 ε_r d₀.
+    Pair         p(law, 1e-8);
+    const int    n = 20000;
+    const double v = 2. * l / (n * 1e-8);
+    p.sim.setup();
+    double work = 0., worst = 0., f_before = 0.;
+    for (int step = 1; step <= n + n / 10 * 11; ++step)
+    {
+      const bool   out   = step <= n;
+      p.sim.spheres().velocity[1] = {out ? v : -v, 0., 0.};
+      p.sim.run_steps(1);
+      const double delta = p.sim.spheres().position[1].x - d0;
+      const double f     = -p.force_on_a().x; // on B, towards A when stretched
+      const double exact = delta > 0. ? -k * delta / (1. + delta / l) : -k * delta;
+      worst = std::max(worst, std::abs(f - exact) / (k * l));
+      work -= 0.5 * (f + f_before) * (out ? v : -v) * 1e-8;
+      f_before = f;
+    }
+    const double delta  = p.sim.spheres().position[1].x - d0;
+    const double energy = p.sim.energies().bond_elastic;
+    std::printf("softening bond: largest force error %.2g k l; at delta = %.3g l, energy %.6g J, work of the "
+                "force %.6g J\n", worst, delta / l, energy, work);
+    EXPECT_LT(worst, 1e-9);
+    EXPECT_LT(delta, 0.); // ends in compression: both branches were run
+    EXPECT_LT(rel(energy, work), 1e-6);
+  }
+  {
+    // A held, B released at the rest length moving outward at v0: it turns where
+    // k l² (x − ln(1 + x)) = ½ m v0², x = δ/l.
+    Simulation probe(contact_model(), settings(1e-9));
+    probe.spheres().add(0, {0., 0., 0.}, radius, density);
+    probe.spheres().add(1, {d0, 0., 0.}, radius, density);
+    probe.add_bond(0, 1, probe.add_bond_law(law));
+    probe.setup();
+    Simulation sim(contact_model(), settings(0.01 * probe.critical_time_step()));
+    sim.spheres().add(0, {0., 0., 0.}, radius, density);
+    sim.spheres().add(1, {d0, 0., 0.}, radius, density);
+    sim.spheres().fix(0);
+    sim.add_bond(0, 1, sim.add_bond_law(law));
+    const double m  = sim.spheres().mass[1];
+    const double v0 = std::sqrt(2. * k * l * l * (1.5 - std::log1p(1.5)) / m); // turns near x = 1.5
+    sim.spheres().velocity[1] = {v0, 0., 0.};
+    sim.setup();
+    double lo = 0., hi = 10.;
+    for (int i = 0; i < 200; ++i)
+    {
+      const double x = 0.5 * (lo + hi);
+      (k * l * l * (x - std::log1p(x)) < 0.5 * m * v0 * v0 ? lo : hi) = x;
+    }
+    const double e0 = 0.5 * m * v0 * v0;
+    double       x_max = 0., drift = 0.;
+    for (int step = 0; step < 100000; ++step)
+    {
+      sim.run_steps(1);
+      x_max = std::max(x_max, (sim.spheres().position[1].x - d0) / l);
+      if (step % 100 == 0)
+      {
+        const EnergyBalance e = sim.energies();
+        drift = std::max(drift, std::abs(e.kinetic() + e.bond_elastic - e0) / e0);
+      }
+    }
+    std::printf("softening bond released: turning stretch %.6f l (closed form %.6f), energy drift %.2g\n", x_max,
+                lo, drift);
+    EXPECT_LT(rel(x_max, lo), 1e-4);
+    EXPECT_LT(drift, 1e-4);
+  }
+}
+
 TEST(ParallelBond, BadParametersAreRejected)
 {
   Simulation   sim(contact_model(), settings(1e-7));
@@ -390,6 +476,9 @@ TEST(ParallelBond, BadParametersAreRejected)
   law                     = bond_law();
   law.moment_contribution = 1.5;
   EXPECT_THROW(sim.add_bond_law(law), dealii::ExceptionBase);
+  law                  = bond_law();
+  law.softening_strain = 0.;
+  EXPECT_THROW(sim.add_bond_law(law), dealii::ExceptionBase); // softening strain 0: not a law
   law = ParallelBond{};
   EXPECT_THROW(sim.add_bond_law(law), dealii::ExceptionBase); // no stiffness at all
   sim.spheres().add(0, {}, radius, density);
