@@ -98,7 +98,8 @@ int main(int argc, char **argv)
       const std::string dir = work + "/draw_" + std::to_string(k);
       fs::remove_all(dir);
       std::ostringstream    quiet;
-      const MeasuredDataSet data = write_synthetic_data_set(*prm, sp, root + "/examples/diagnose", dir + "/data", quiet);
+      const MeasuredDataSet data =
+        write_synthetic_data_set(*prm, sp, root + "/examples/diagnose", dir + "/data", quiet);
       const DiagnoseReport  r    = diagnose(data, *prm, root + "/examples/diagnose", dir + "/report", quiet);
       errors.push_back(r.overall_error);
       csv << k << ',' << sp.specimen_seed << ',' << sp.noise_seed << ',' << (fresh ? 1 + 10 * k : 1) << ','

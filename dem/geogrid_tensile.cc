@@ -614,8 +614,9 @@ namespace interlock::dem
                                  " kN/m lies above the " + fmt(1e-3 * asymptote, "%.4g") +
                                  " kN/m that the hyperbola through Tensile test/Target curve tends to; give "
                                  "targets that bend over less, or set Calibrate softening = false."));
-          const double e_ult = soften ? test.target_ultimate / (j_target - test.target_ultimate / target.softening_strain) :
-                                        test.target_ultimate / j_target;
+          const double e_ult =
+            soften ? test.target_ultimate / (j_target - test.target_ultimate / target.softening_strain) :
+                     test.target_ultimate / j_target;
           AssertThrow(e_ult < 0.8 * test.max_strain,
                       ExcMessage("Tensile test: the target ultimate " + fmt(1e-3 * test.target_ultimate, "%.4g") +
                                  " kN/m is reached at about " + fmt(100. * e_ult, "%.4g") +
@@ -683,7 +684,8 @@ namespace interlock::dem
                       << fmt(1e-3 * curve.ultimate, "%.4g") << " kN/m" << (curve.ruptured ? "" : " (no rupture)")
                       << " -> stiffness x " << fmt(k_scale, "%.4g") << ", strength x " << fmt(s_scale, "%.4g");
           if (soften)
-            calibration << ", softening strain " << fmt(law.softening_strain, "%.4g") << " x " << fmt(soft_scale, "%.4g");
+            calibration << ", softening strain " << fmt(law.softening_strain, "%.4g") << " x "
+                        << fmt(soft_scale, "%.4g");
           calibration << "\n";
           log << calibration.str().substr(calibration.str().rfind("  run"));
           converged = std::abs(k_scale - 1.) < 0.01 && std::abs(s_scale - 1.) < 0.01 &&
