@@ -18,10 +18,6 @@
 // own mean and scatter estimate as well.
 
 #include <dem/diagnose.h>
-#include <dem/direct_shear.h>
-#include <dem/geogrid_tensile.h>
-#include <dem/parameters.h>
-#include <dem/specimen_scenario.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -60,13 +56,7 @@ int main(int argc, char **argv)
   try
   {
     auto prm = std::make_unique<dealii::ParameterHandler>();
-    prm->declare_entry("Scenario", "direct shear", dealii::Patterns::Anything());
-    GranularBoxParameters::declare(*prm);
-    SpecimenInputParameters::declare(*prm);
-    GeogridInputParameters::declare(*prm);
-    BondInputParameters::declare(*prm);
-    DirectShearParameters::declare(*prm);
-    DiagnoseParameters::declare(*prm);
+    declare_diagnose_model(*prm);
     prm->parse_input(root + "/examples/diagnose/model.prm", "", false, false);
     prm->enter_subsection("Simulation");
     prm->set("Adaptive Verlet skin", skin == "adaptive");

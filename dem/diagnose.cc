@@ -56,6 +56,17 @@ namespace interlock::dem
     return c;
   }
 
+  void declare_diagnose_model(dealii::ParameterHandler &prm)
+  {
+    prm.declare_entry("Scenario", "direct shear", dealii::Patterns::Anything());
+    GranularBoxParameters::declare(prm);
+    SpecimenInputParameters::declare(prm);
+    GeogridInputParameters::declare(prm);
+    BondInputParameters::declare(prm);
+    DirectShearParameters::declare(prm);
+    DiagnoseParameters::declare(prm);
+  }
+
   void DiagnoseParameters::declare(dealii::ParameterHandler &prm)
   {
     using namespace dealii::Patterns;

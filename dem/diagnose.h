@@ -131,6 +131,14 @@ namespace interlock::dem
     bool                      base_stress = true; ///< record the base stress ratio (noise as τ/σ_n)
   };
 
+  /**
+   * Declare in @p prm what a model file of the loop holds: `Scenario` and the subsections of the
+   * direct shear scenario (Simulation, Contact, Particles, Walls, Specimen, Geogrid, Bond, Direct
+   * shear) with `Diagnose`. The executable declares these among all its scenarios; programs that
+   * read only a loop's model (tests, benches) declare this.
+   */
+  void declare_diagnose_model(dealii::ParameterHandler &prm);
+
   /** Write the data set of @p parameters into @p directory (created) and read it back. */
   MeasuredDataSet write_synthetic_data_set(dealii::ParameterHandler &model, const SyntheticDataParameters &parameters,
                                            const std::string &input_directory, const std::string &directory,

@@ -10,10 +10,6 @@
 //   the cases (the loop caches them in-process), so the suite takes 9-11 min on 2 cores.
 
 #include <dem/diagnose.h>
-#include <dem/direct_shear.h>
-#include <dem/geogrid_tensile.h>
-#include <dem/parameters.h>
-#include <dem/specimen_scenario.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -37,13 +33,7 @@ namespace
   std::unique_ptr<dealii::ParameterHandler> model()
   {
     auto prm = std::make_unique<dealii::ParameterHandler>();
-    prm->declare_entry("Scenario", "direct shear", dealii::Patterns::Anything());
-    GranularBoxParameters::declare(*prm);
-    SpecimenInputParameters::declare(*prm);
-    GeogridInputParameters::declare(*prm);
-    BondInputParameters::declare(*prm);
-    DirectShearParameters::declare(*prm);
-    DiagnoseParameters::declare(*prm);
+    declare_diagnose_model(*prm);
     prm->parse_input(root + "/examples/diagnose/model.prm", "", false, false);
     prm->enter_subsection("Diagnose");
     prm->set("Specimen directory", work + "/specimens"); // shared by the cases
