@@ -327,6 +327,7 @@ namespace interlock::dem
       settings.local_damping    = prm.contact.local_damping;
       settings.weight_factor    = {1., 1. / sp.geogrid_mass_scaling};
       settings.adaptive_skin    = prm.simulation.adaptive_skin;
+      settings.skin_factor      = prm.simulation.skin_factor;
 
       const Vec3 lo = g.origin, hi = g.origin + Vec3{g.length, g.width, g.height};
       ShearSystem out;

@@ -95,7 +95,11 @@ namespace interlock::dem
     if (settings_.skin <= 0.)
     {
       const double r_min = *std::min_element(spheres_.radius.begin(), spheres_.radius.end());
-      settings_.skin     = 0.5 * r_min;
+      AssertThrow(settings_.skin_factor > 0. && std::isfinite(settings_.skin_factor),
+                  ExcMessage("SimulationSettings::skin_factor (Simulation/Verlet skin factor) is " +
+                             std::to_string(settings_.skin_factor) +
+                             ": give a positive number of smallest diameters."));
+      settings_.skin     = settings_.skin_factor * 2. * r_min; // (0.25 · 2) r = r / 2 exactly
     }
     skin_ = settings_.skin;
 

@@ -24,7 +24,8 @@ namespace interlock::dem
     double time_step        = 0.;   ///< s; must not exceed time_step_safety × critical step
     double time_step_safety = 0.2;  ///< fraction of the critical step allowed
     Vec3   gravity          = {0., 0., -9.81}; ///< m/s²
-    double skin             = 0.;   ///< Verlet skin (m); 0: a quarter of the smallest diameter
+    double skin             = 0.;   ///< Verlet skin (m); 0: skin_factor × the smallest diameter
+    double skin_factor      = 0.25; ///< the skin in smallest diameters when @p skin is 0
     /**
      * Adapt the skin at each neighbour rebuild to the motion of the interval just ended, from
      * a tenth of @p skin up to @p skin, so that rebuilds come about every

@@ -226,3 +226,36 @@ TEST(NeighborSearch, AdaptiveSkinKeepsEveryContactWithFewerCandidates)
   std::filesystem::remove(heap);
   std::filesystem::remove(midway);
 }
+
+// With no skin given, the skin is SimulationSettings::skin_factor (Simulation/Verlet skin
+// factor) times the smallest diameter: by default a quarter, bitwise r_min / 2; a factor that
+// is not positive is refused by name.
+TEST(NeighborSearch, SkinIsTheFactorTimesTheSmallestDiameter)
+{
+  const double r_small = 0.0013, r_large = 0.004;
+  auto         make    = [&](const double factor) {
+    SimulationSettings s = settings(1e-7);
+    s.skin_factor        = factor;
+    auto sim = std::make_unique<Simulation>(
+      ContactModel::linear(linear_spring(2e5, 1e5, 0.5, 0.3), linear_spring(2e5, 1e5, 0.5, 0.3)), s);
+    sim->spheres().add(0, {0., 0., 0.}, r_large, 2100.);
+    sim->spheres().add(1, {0.02, 0., 0.}, r_small, 2100.);
+    return sim;
+  };
+  auto by_default = make(0.25);
+  by_default->setup();
+  EXPECT_EQ(by_default->skin(), 0.5 * r_small);
+  auto wider = make(0.6);
+  wider->setup();
+  EXPECT_DOUBLE_EQ(wider->skin(), 0.6 * 2. * r_small);
+  auto bad = make(0.);
+  try
+  {
+    bad->setup();
+    ADD_FAILURE() << "a skin factor of 0 was accepted";
+  }
+  catch (const std::exception &e)
+  {
+    EXPECT_NE(std::string(e.what()).find("Verlet skin factor"), std::string::npos) << e.what();
+  }
+}
