@@ -84,6 +84,11 @@ namespace interlock::dem
     prm.declare_entry("Significance", "1.5", Double(0.),
                       "A discrepancy is real when the RMS curve error exceeds this many scatters "
                       "(simulation realisations and the data's noise together).");
+    prm.declare_entry("Replicate scatter", "true", Bool(),
+                      "Pool the spread between a condition's replicate tests (the data's own specimens) with "
+                      "the spread between the realisations, weighted by their degrees of freedom (n - 1 and "
+                      "R - 1): the scatter then rests on more specimens than the model's R. false: the "
+                      "realisations alone.");
     prm.declare_entry("Maximum evaluations", "6", Integer(3, 50),
                       "Parameter values the 1-D search tries per fitted candidate. The fitted value is the "
                       "vertex of the least-squares parabola through them (when it lies among them), run once "
@@ -109,6 +114,7 @@ namespace interlock::dem
     for (const std::string &s : dealii::Utilities::split_string_list(prm.get("Held-out normal stresses"), ','))
       held_out_stresses.push_back(1e3 * std::stod(s));
     significance    = prm.get_double("Significance");
+    replicate_scatter = prm.get_bool("Replicate scatter");
     max_evaluations = static_cast<unsigned int>(prm.get_integer("Maximum evaluations"));
     parallel_runs   = static_cast<unsigned int>(prm.get_integer("Parallel runs"));
     strain_step     = prm.get_double("Strain step");
@@ -367,12 +373,70 @@ namespace interlock::dem
     /** Everything the loop keeps per measured test. */
     struct TestData
     {
-      const MeasuredTest *test;
+      const MeasuredTest *test; ///< the first of replicates
+      /** Every measured curve of this condition (same geogrid and σn): replicate tests are
+       *  compared as their mean, whose specimen scatter is 1/n of one test's. */
+      std::vector<const MeasuredTest *> replicates;
+      std::string         id; ///< the replicates' ids, joined by " + "
       std::vector<double> grid;
+      std::vector<GridCurve>     replicate_curves;   ///< each replicate on the grid
+      std::vector<ShearFeatures> replicate_features; ///< each replicate's features
       GridCurve           measured;
       ShearFeatures       measured_features;
       std::vector<std::string> features; ///< the features this test is compared on
     };
+    /** The mean of @p d's replicate curves on its grid, and the mean of their features (as the
+     *  simulated features are the mean of the realisations'). A part (normal strain, base
+     *  stress) missing from one replicate is compared on none, with a warning. */
+    void compare_replicates_as_mean(TestData &d, const double smoothing, std::vector<std::string> &warnings)
+    {
+      const double        n = static_cast<double>(d.replicates.size());
+      std::vector<double> f(ShearFeatures::names().size(), 0.);
+      for (const MeasuredTest *r : d.replicates)
+      {
+        const GridCurve g = on_grid(r->curve, d.grid);
+        d.replicate_curves.push_back(g);
+        if (d.measured.ratio.empty())
+          d.measured = g;
+        else
+        {
+          for (std::size_t i = 0; i < d.grid.size(); ++i)
+            d.measured.ratio[i] += g.ratio[i];
+          // A part missing from one replicate is compared on none.
+          auto add = [&](std::vector<double> &sum, const std::vector<double> &v) {
+            if (v.empty())
+              sum.clear();
+            for (std::size_t i = 0; i < sum.size(); ++i)
+              sum[i] += v[i];
+          };
+          add(d.measured.normal, g.normal);
+          add(d.measured.base, g.base);
+        }
+        d.replicate_features.push_back(shear_features(r->curve, d.grid, smoothing));
+        const std::vector<double> v = d.replicate_features.back().values();
+        for (std::size_t k = 0; k < f.size(); ++k)
+          f[k] += v[k] / n;
+      }
+      for (std::vector<double> *part : {&d.measured.ratio, &d.measured.normal, &d.measured.base})
+        for (double &x : *part)
+          x /= n;
+      const auto some = [&](bool (ShearCurve::*has)() const) {
+        return std::any_of(d.replicates.begin(), d.replicates.end(),
+                           [&](const MeasuredTest *r) { return (r->curve.*has)(); });
+      };
+      if (d.measured.normal.empty() && some(&ShearCurve::has_normal_strain))
+        warnings.push_back("replicates " + d.id + ": not every one has the normal strain; it is compared on none "
+                           "of them");
+      if (d.measured.base.empty() && some(&ShearCurve::has_base_ratio))
+        warnings.push_back("replicates " + d.id + ": not every one has the base stress; it is compared on none "
+                           "of them");
+      for (std::size_t k = 0; k < f.size(); ++k)
+      {
+        d.measured_features.set(ShearFeatures::names()[k], f[k]);
+        if (std::isfinite(f[k]))
+          d.features.push_back(ShearFeatures::names()[k]);
+      }
+    }
   } // namespace
 
   namespace
@@ -386,8 +450,8 @@ namespace interlock::dem
     Runner runner(dp.parallel_runs, input_directory, log);
     const unsigned int R = dp.realisations;
     if (R < 2)
-      report.warnings.push_back("Diagnose/Specimen realisations = 1: the simulation's scatter is not estimated "
-                                "(only the data's noise counts)");
+      report.warnings.push_back("Diagnose/Specimen realisations = 1: the simulation's own scatter is not "
+                                "estimated (only the data replicates' spread, if any, and the data's noise count)");
 
     // The strain range the model must cover, and each test's comparison grid.
     double max_strain = 0.;
@@ -401,34 +465,51 @@ namespace interlock::dem
     max_strain = std::min(std::ceil(max_strain / 0.005) * 0.005, 0.3);
     const std::vector<Setting> loop_settings = {{"Direct shear", "Maximum shear strain", fmt(max_strain, "%.6g")}};
 
+    // Conditions: replicate curves (same geogrid and σn) form one, compared as their mean.
     std::vector<TestData> tests;
     for (const MeasuredTest &t : data.tests)
     {
+      const auto same = std::find_if(tests.begin(), tests.end(), [&](const TestData &d) {
+        return t.has_curve() && d.test->has_curve() && d.test->geogrid == t.geogrid &&
+               std::abs(d.test->normal_stress - t.normal_stress) < 1e-6 * t.normal_stress;
+      });
+      if (same != tests.end())
+      {
+        same->replicates.push_back(&t);
+        same->id += " + " + t.id;
+        continue;
+      }
       TestData d;
-      d.test          = &t;
-      const double lo = t.has_curve() ? std::max(0., t.curve.strain.front()) : 0.;
-      const double hi = t.has_curve() ? std::min(max_strain, t.curve.strain.back()) : max_strain;
+      d.test       = &t;
+      d.replicates = {&t};
+      d.id         = t.id;
+      tests.push_back(d);
+    }
+    for (TestData &d : tests)
+    {
+      const MeasuredTest &t = *d.test;
+      double lo = 0., hi = max_strain;
+      for (const MeasuredTest *r : d.replicates)
+        if (r->has_curve())
+        {
+          lo = std::max(lo, r->curve.strain.front());
+          hi = std::min(hi, r->curve.strain.back());
+        }
       for (double e = lo; e <= hi + 1e-12; e += dp.strain_step)
         d.grid.push_back(e);
-      AssertThrow(d.grid.size() >= 5, ExcMessage("Measured test " + t.id + " covers shear strains " + fmt(100. * lo) +
-                                                 "-" + fmt(100. * hi) + " % only: fewer than 5 points of the "
-                                                 "comparison grid (Diagnose/Strain step)."));
+      AssertThrow(d.grid.size() >= 5, ExcMessage("Measured test " + d.id + " covers shear strains " + fmt(100. * lo) +
+                                                 "-" + fmt(100. * hi) + " % only" +
+                                                 (d.replicates.size() > 1 ? " in common" : "") +
+                                                 ": fewer than 5 points of the comparison grid (Diagnose/Strain "
+                                                 "step)."));
       if (t.has_curve())
-      {
-        d.measured          = on_grid(t.curve, d.grid);
-        d.measured_features = shear_features(t.curve, d.grid, dp.smoothing);
-        const std::vector<double> v = d.measured_features.values();
-        for (std::size_t f = 0; f < v.size(); ++f)
-          if (std::isfinite(v[f]))
-            d.features.push_back(ShearFeatures::names()[f]);
-      }
+        compare_replicates_as_mean(d, dp.smoothing, report.warnings);
       else
         for (const auto &[n, v] : t.given_features)
         {
           d.measured_features.set(n, v);
           d.features.push_back(n);
         }
-      tests.push_back(d);
     }
 
     // Specimens: one per configuration and realisation, kept and reused when model and seed match.
@@ -503,10 +584,19 @@ namespace interlock::dem
     std::iota(seeds.begin(), seeds.end(), 0u);
     auto baseline = run_variant({}, all, seeds, "baseline");
 
-    // Scatter: the realisations' spread on each grid, and the data's noise (its roughness
-    // about a moving average), pooled over the tests.
+    // Scatter: the realisations' spread on each grid (and the data replicates', see
+    // Diagnose/Replicate scatter), pooled over grid points and tests with their degrees of
+    // freedom; and the data's noise (its roughness about a moving average).
     double var_ratio = 0., var_normal = 0., var_base = 0., noise_ratio = 0., noise_normal = 0., noise_base = 0.;
-    std::size_t n_var = 0, n_var_normal = 0, n_noise = 0, n_noise_normal = 0, n_noise_base = 0;
+    double dof_ratio = 0., dof_normal = 0., dof_base = 0.;
+    std::size_t n_noise = 0, n_noise_normal = 0, n_noise_base = 0;
+    const auto pool = [](const std::vector<double> &v, double &sum, double &dof) {
+      if (v.size() > 1)
+      {
+        sum += (v.size() - 1.) * stdev(v) * stdev(v);
+        dof += v.size() - 1.;
+      }
+    };
     std::vector<GridCurve> baseline_mean(tests.size());
     std::vector<std::vector<ShearFeatures>> seed_features(tests.size());
     for (std::size_t t = 0; t < tests.size(); ++t)
@@ -534,18 +624,37 @@ namespace interlock::dem
         m.ratio[i]  = mean(r);
         m.normal[i] = mean(n);
         m.base[i]   = mean(b);
-        if (R > 1)
+        pool(r, var_ratio, dof_ratio);
+        pool(n, var_normal, dof_normal);
+        pool(b, var_base, dof_base);
+        // The data's replicates: their spread includes the point noise (after interpolation at
+        // most e²), a few per cent of the specimen spread here; counted, it errs on the safe side.
+        const TestData &d = tests[t];
+        if (dp.replicate_scatter && d.replicate_curves.size() > 1)
         {
-          var_ratio += stdev(r) * stdev(r);
-          var_normal += stdev(n) * stdev(n);
-          var_base += stdev(b) * stdev(b);
-          ++n_var;
-          ++n_var_normal;
+          std::vector<double> dr, dn, db;
+          for (const GridCurve &c : d.replicate_curves)
+            dr.push_back(c.ratio[i]);
+          pool(dr, var_ratio, dof_ratio);
+          if (!d.measured.normal.empty())
+          {
+            for (const GridCurve &c : d.replicate_curves)
+              dn.push_back(c.normal[i]);
+            pool(dn, var_normal, dof_normal);
+          }
+          if (!d.measured.base.empty())
+          {
+            for (const GridCurve &c : d.replicate_curves)
+              db.push_back(c.base[i]);
+            pool(db, var_base, dof_base);
+          }
         }
       }
-      const MeasuredTest &mt = *tests[t].test;
-      if (mt.has_curve())
+      for (const MeasuredTest *replicate : tests[t].replicates)
       {
+        const MeasuredTest &mt = *replicate;
+        if (!mt.has_curve())
+          continue;
         auto roughness = [&](const std::vector<double> &y, double &sum, std::size_t &count) {
           for (std::size_t i = 1; i + 1 < y.size(); ++i)
           {
@@ -564,41 +673,63 @@ namespace interlock::dem
           roughness(mt.curve.base_ratio, noise_base, n_noise_base);
       }
     }
-    const double s_ratio  = n_var ? std::sqrt(var_ratio / n_var) : 0.;
-    const double s_normal = n_var_normal ? std::sqrt(var_normal / n_var_normal) : 0.;
+    const double s_ratio  = dof_ratio > 0. ? std::sqrt(var_ratio / dof_ratio) : 0.;
+    const double s_normal = dof_normal > 0. ? std::sqrt(var_normal / dof_normal) : 0.;
     const double e_ratio  = n_noise ? std::sqrt(noise_ratio / n_noise) : 0.;
     const double e_normal = n_noise_normal ? std::sqrt(noise_normal / n_noise_normal) : 0.;
-    const double s_base   = n_var_normal ? std::sqrt(var_base / n_var_normal) : 0.;
+    const double s_base   = dof_base > 0. ? std::sqrt(var_base / dof_base) : 0.;
     const double e_base   = n_noise_base ? std::sqrt(noise_base / n_noise_base) : 0.;
-    // A data curve against the realisations' mean: the spread of one realisation about the
-    // mean of R, plus the data's noise (after interpolation at most as large as at the points).
-    const double scale_ratio  = std::max(1e-3, std::sqrt(s_ratio * s_ratio * (1. + 1. / R) + e_ratio * e_ratio));
-    const double scale_normal = std::max(1e-5, std::sqrt(s_normal * s_normal * (1. + 1. / R) + e_normal * e_normal));
-    const double scale_base   = std::max(1e-3, std::sqrt(s_base * s_base * (1. + 1. / R) + e_base * e_base));
-    log << "diagnose: scatter of tau/sigma_n " << fmt(s_ratio) << " between realisations, noise " << fmt(e_ratio)
+    // The mean of a condition's n data curves against the mean of R realisations: specimen
+    // spread s^2 (1/n + 1/R), plus the data's noise e^2 / n (after interpolation at most as
+    // large as at the points).
+    std::vector<double> scale_ratio(tests.size()), scale_normal(tests.size()), scale_base(tests.size());
+    const auto scatter_of = [&](const std::size_t t, const double s, const double e, const double floor) {
+      const double n = static_cast<double>(tests[t].replicates.size());
+      return std::max(floor, std::sqrt(s * s * (1. / n + 1. / R) + e * e / n));
+    };
+    for (std::size_t t = 0; t < tests.size(); ++t)
+    {
+      scale_ratio[t]  = scatter_of(t, s_ratio, e_ratio, 1e-3);
+      scale_normal[t] = scatter_of(t, s_normal, e_normal, 1e-5);
+      scale_base[t]   = scatter_of(t, s_base, e_base, 1e-3);
+    }
+    const std::string between = dp.replicate_scatter && dof_ratio > tests.size() * (R - 1.) + 0.5 ?
+                                  "between realisations and replicates" : "between realisations";
+    log << "diagnose: scatter of tau/sigma_n " << fmt(s_ratio) << " " << between << ", noise " << fmt(e_ratio)
         << " in the data; normal strain " << fmt(s_normal) << " and " << fmt(e_normal) << "; base stress ratio "
         << fmt(s_base) << " and " << fmt(e_base) << '\n';
 
-    // Feature scatter: the realisations' spread (pooled over tests), with a floor for the data's noise.
+    // Feature scatter: the realisations' spread (and the replicates', as above) pooled over
+    // tests, with a floor for the data's noise.
     const std::size_t   n_feat = ShearFeatures::names().size();
-    std::vector<double> feature_scale(n_feat, 0.);
+    std::vector<std::vector<double>> feature_scale(tests.size(), std::vector<double>(n_feat, 0.)); // [test][feature]
     {
       std::vector<double> pooled(n_feat, 0.);
-      for (std::size_t t = 0; t < tests.size(); ++t)
-        for (std::size_t f = 0; f < n_feat; ++f)
+      for (std::size_t f = 0; f < n_feat; ++f)
+      {
+        double sum = 0., dof = 0.;
+        for (std::size_t t = 0; t < tests.size(); ++t)
         {
-          std::vector<double> v;
+          std::vector<double> v, w;
           for (const ShearFeatures &sf : seed_features[t])
             v.push_back(sf.values()[f]);
-          pooled[f] += stdev(v) * stdev(v) / tests.size();
+          pool(v, sum, dof);
+          if (dp.replicate_scatter)
+            for (const ShearFeatures &rf : tests[t].replicate_features)
+              if (std::isfinite(rf.values()[f]))
+                w.push_back(rf.values()[f]);
+          pool(w, sum, dof);
         }
+        pooled[f] = dof > 0. ? sum / dof : 0.;
+      }
       const double window = std::max(1., dp.smoothing / dp.strain_step);
       const std::vector<double> noise = {e_ratio * std::sqrt(12. / std::max(3., 0.01 / dp.strain_step)) / 0.01,
                                          e_ratio / std::sqrt(window), dp.smoothing / 2., e_ratio / std::sqrt(window),
                                          e_normal / std::sqrt(window),
                                          e_normal * std::sqrt(12. / std::max(3., 0.01 / dp.strain_step)) / 0.01};
-      for (std::size_t f = 0; f < n_feat; ++f)
-        feature_scale[f] = std::max(1e-6, std::sqrt(pooled[f] * (1. + 1. / R) + noise[f] * noise[f]));
+      for (std::size_t t = 0; t < tests.size(); ++t)
+        for (std::size_t f = 0; f < n_feat; ++f)
+          feature_scale[t][f] = scatter_of(t, std::sqrt(pooled[f]), noise[f], 1e-6);
     }
 
     // The error of simulated curves against a test, in scatters.
@@ -609,11 +740,11 @@ namespace interlock::dem
         double sr = 0., sn = 0., sb = 0.;
         for (std::size_t i = 0; i < d.grid.size(); ++i)
         {
-          sr += std::pow((sim.ratio[i] - d.measured.ratio[i]) / scale_ratio, 2);
+          sr += std::pow((sim.ratio[i] - d.measured.ratio[i]) / scale_ratio[t], 2);
           if (!d.measured.normal.empty())
-            sn += std::pow((sim.normal[i] - d.measured.normal[i]) / scale_normal, 2);
+            sn += std::pow((sim.normal[i] - d.measured.normal[i]) / scale_normal[t], 2);
           if (!d.measured.base.empty())
-            sb += std::pow((sim.base[i] - d.measured.base[i]) / scale_base, 2);
+            sb += std::pow((sim.base[i] - d.measured.base[i]) / scale_base[t], 2);
         }
         const double parts = 1. + !d.measured.normal.empty() + !d.measured.base.empty();
         return std::sqrt((sr + sn + sb) / (parts * d.grid.size()));
@@ -623,7 +754,7 @@ namespace interlock::dem
       {
         const std::size_t f = std::find(ShearFeatures::names().begin(), ShearFeatures::names().end(), n) -
                               ShearFeatures::names().begin();
-        s += std::pow((sim_features.values()[f] - d.measured_features.values()[f]) / feature_scale[f], 2);
+        s += std::pow((sim_features.values()[f] - d.measured_features.values()[f]) / feature_scale[t][f], 2);
       }
       return std::sqrt(s / d.features.size());
     };
@@ -688,7 +819,8 @@ namespace interlock::dem
     for (std::size_t t = 0; t < tests.size(); ++t)
     {
       TestComparison c;
-      c.test_id       = tests[t].test->id;
+      c.test_id       = tests[t].id;
+      c.replicates    = static_cast<unsigned int>(tests[t].replicates.size());
       c.geogrid       = tests[t].test->geogrid;
       c.normal_stress = tests[t].test->normal_stress;
       c.measured      = tests[t].measured_features;
@@ -699,7 +831,7 @@ namespace interlock::dem
       for (std::size_t f = 0; f < n_feat; ++f)
       {
         c.simulated.set(ShearFeatures::names()[f], mean_values[f]);
-        c.scatter.set(ShearFeatures::names()[f], feature_scale[f]);
+        c.scatter.set(ShearFeatures::names()[f], feature_scale[t][f]);
       }
       c.error_before = curve_error(t, baseline_mean[t], c.simulated);
       errors.push_back(c.error_before);
@@ -708,13 +840,15 @@ namespace interlock::dem
     report.overall_error = rms(errors);
     report.error_scatter = jackknife(all, baseline);
     {
-      std::vector<double> ls, pm;
+      std::vector<double> ls, pm, n_rep, peak_scale;
       std::vector<std::vector<double>> ps(R);
       for (std::size_t t = 0; t < tests.size(); ++t)
         if (tests[t].test->geogrid == tests.front().test->geogrid)
         {
           ls.push_back(std::log(tests[t].test->normal_stress));
           pm.push_back(tests[t].measured_features.peak_ratio);
+          n_rep.push_back(static_cast<double>(tests[t].replicates.size()));
+          peak_scale.push_back(feature_scale[t][1] * feature_scale[t][1]);
           for (unsigned int k = 0; k < R; ++k)
             ps[k].push_back(seed_features[t][k].peak_ratio);
         }
@@ -726,8 +860,8 @@ namespace interlock::dem
       double sxx = 0.;
       for (const double x : ls)
         sxx += (x - mean(ls)) * (x - mean(ls));
-      report.peak_trend_scatter = std::sqrt(stdev(st) * stdev(st) * (1. + 1. / R) +
-                                            (sxx > 0. ? feature_scale[1] * feature_scale[1] / sxx : 0.));
+      report.peak_trend_scatter = std::sqrt(stdev(st) * stdev(st) * (1. / mean(n_rep) + 1. / R) +
+                                            (sxx > 0. ? mean(peak_scale) / sxx : 0.));
     }
     report.significant = report.overall_error > dp.significance;
     log << "diagnose: RMS error of the baseline " << fmt(report.overall_error) << " scatters ("
@@ -778,20 +912,20 @@ namespace interlock::dem
       if (tests[t].test->has_curve())
       {
         for (std::size_t i = 0; i < tests[t].grid.size(); ++i)
-          v.push_back(g.ratio[i] / scale_ratio);
+          v.push_back(g.ratio[i] / scale_ratio[t]);
         if (!tests[t].measured.normal.empty())
           for (std::size_t i = 0; i < tests[t].grid.size(); ++i)
-            v.push_back(g.normal[i] / scale_normal);
+            v.push_back(g.normal[i] / scale_normal[t]);
         if (!tests[t].measured.base.empty())
           for (std::size_t i = 0; i < tests[t].grid.size(); ++i)
-            v.push_back(g.base[i] / scale_base);
+            v.push_back(g.base[i] / scale_base[t]);
       }
       else
         for (const std::string &n : tests[t].features)
         {
           const std::size_t k = std::find(ShearFeatures::names().begin(), ShearFeatures::names().end(), n) -
                                 ShearFeatures::names().begin();
-          v.push_back(f.values()[k] / feature_scale[k]);
+          v.push_back(f.values()[k] / feature_scale[t][k]);
         }
       return v;
     };
@@ -971,35 +1105,6 @@ namespace interlock::dem
             return v;
         return std::nullopt;
       };
-      const double p0    = std::clamp(c.linear_estimate, c.lower, c.upper);
-      const double h     = std::max(0.3 * std::abs(p0 - c.neutral), 0.08 * range);
-      evaluate({p0, p0 - h, p0 + h});
-      double curvature = 0.;
-      while (c.evaluations < dp.max_evaluations)
-      {
-        // The three best values, by objective, in order of the parameter.
-        std::vector<std::pair<double, double>> best(J.begin(), J.end());
-        std::sort(best.begin(), best.end(), [](const auto &a, const auto &b) { return a.second < b.second; });
-        best.resize(std::min<std::size_t>(3, best.size()));
-        std::sort(best.begin(), best.end());
-        double next = nan;
-        if (best.size() == 3)
-        {
-          const auto [x0, y0] = best[0];
-          const auto [x1, y1] = best[1];
-          const auto [x2, y2] = best[2];
-          const double d01 = (y1 - y0) / (x1 - x0), d12 = (y2 - y1) / (x2 - x1);
-          curvature        = (d12 - d01) / (x2 - x0);
-          if (curvature > 0.)
-            next = 0.5 * (x0 + x1) - d01 / (2. * curvature) + 0. * x2;
-          else
-            next = y0 < y2 ? x0 - (x2 - x0) : x2 + (x2 - x0); // concave: walk downhill
-          next = std::clamp(next, std::max(c.lower, x0 - 2. * (x2 - x0)), std::min(c.upper, x2 + 2. * (x2 - x0)));
-        }
-        if (!std::isfinite(next) || tried_near(next))
-          break;
-        evaluate({next});
-      }
       // The least-squares parabola through every value tried (centred on @p x0): its
       // coefficients (J, slope, curvature). In a noisy, flat objective its vertex estimates
       // the minimum better than the best single value (whose J may win by noise alone).
@@ -1015,6 +1120,45 @@ namespace interlock::dem
         return Eigen::Vector3d(A.ldlt().solve(b));
       };
       const auto by_objective = [](const auto &a, const auto &b) { return a.second < b.second; };
+      const double p0 = std::clamp(c.linear_estimate, c.lower, c.upper);
+      const double h  = std::max(0.3 * std::abs(p0 - c.neutral), 0.08 * range);
+      evaluate({p0, p0 - h, p0 + h});
+      // Further values lie on a lattice of spacing h/2 through p0: each value is a chaotic
+      // simulation, and values closer than that differ more by that noise than by the
+      // parameter (two such runs would spend an evaluation on noise).
+      const double step      = 0.5 * h;
+      const auto   on_lattice = [&](const double x) {
+        return std::clamp(p0 + step * std::round((x - p0) / step), c.lower, c.upper);
+      };
+      const auto   untried    = [&](const double x) {
+        return std::none_of(J.begin(), J.end(), [&](const auto &vj) { return std::abs(vj.first - x) < 0.25 * step; });
+      };
+      while (c.evaluations < dp.max_evaluations)
+      {
+        const double lo = J.begin()->first, hi = J.rbegin()->first;
+        const double x_best = std::min_element(J.begin(), J.end(), by_objective)->first;
+        double       next   = nan;
+        if (x_best == lo && lo > c.lower)
+          next = on_lattice(lo - h); // the minimum is not bracketed: walk downhill
+        else if (x_best == hi && hi < c.upper)
+          next = on_lattice(hi + h);
+        else
+        {
+          const Eigen::Vector3d q = parabola(x_best);
+          const double vertex = q(2) > 0. ? std::clamp(x_best - q(1) / (2. * q(2)), lo, hi) : x_best;
+          const double at     = on_lattice(vertex);
+          const double other  = on_lattice(vertex < at ? at - step : at + step);
+          for (const double x : {at, other, on_lattice(2. * at - other)})
+            if (untried(x))
+            {
+              next = x;
+              break;
+            }
+        }
+        if (!std::isfinite(next) || !untried(next))
+          break; // converged to the lattice's resolution, or at the range's end
+        evaluate({next});
+      }
       c.value = std::min_element(J.begin(), J.end(), by_objective)->first;
       if (J.size() >= 4)
       {
@@ -1045,9 +1189,13 @@ namespace interlock::dem
         const double sigma_j = std::max(2. * std::sqrt(j_fit) * jackknife(calibration, fit_runs[c.value]), 1e-3 * j_fit);
         // The curvature: of the least-squares parabola through every value tried (the three
         // best alone can be nearly collinear in a noisy objective).
-        if (J.size() >= 4)
-          curvature = parabola(c.value)(2);
-        c.uncertainty = curvature > 0. ? std::sqrt(sigma_j / curvature) : nan;
+        const double curvature = parabola(c.value)(2);
+        // The jackknife counts the model's R specimens; the data's own n specimens move the
+        // fit as much per specimen, R/n times the variance (same specimen population).
+        double n_data = 0.;
+        for (const std::size_t t : calibration)
+          n_data += static_cast<double>(tests[t].replicates.size()) / calibration.size();
+        c.uncertainty = curvature > 0. ? std::sqrt(sigma_j / curvature) * std::sqrt(1. + R / n_data) : nan;
       }
       c.calibration_before = rms_error(calibration, baseline);
       c.calibration_after  = std::sqrt(J.at(c.value));
@@ -1127,15 +1275,20 @@ namespace interlock::dem
       out << "test,kind,shear_strain,stress_ratio,normal_strain,base_stress_ratio\n";
       for (std::size_t t = 0; t < tests.size(); ++t)
       {
-        const MeasuredTest &mt = *tests[t].test;
-        for (std::size_t i = 0; i < mt.curve.strain.size(); ++i)
-          out << mt.id << ",measured," << mt.curve.strain[i] << ',' << mt.curve.ratio[i] << ','
-              << (mt.curve.has_normal_strain() ? mt.curve.normal_strain[i] : nan) << ','
-              << (mt.curve.has_base_ratio() ? mt.curve.base_ratio[i] : nan) << '\n';
+        const std::string &id = tests[t].id;
+        for (std::size_t r = 0; r < tests[t].replicates.size(); ++r)
+        {
+          const MeasuredTest &mt   = *tests[t].replicates[r];
+          const std::string   kind = r == 0 ? "measured" : "measured_" + std::to_string(r + 1);
+          for (std::size_t i = 0; i < mt.curve.strain.size(); ++i)
+            out << '"' << id << "\"," << kind << ',' << mt.curve.strain[i] << ',' << mt.curve.ratio[i] << ','
+                << (mt.curve.has_normal_strain() ? mt.curve.normal_strain[i] : nan) << ','
+                << (mt.curve.has_base_ratio() ? mt.curve.base_ratio[i] : nan) << '\n';
+        }
         auto write = [&](const std::string &kind, const ShearCurve &c) {
           for (std::size_t i = 0; i < c.strain.size(); ++i)
-            out << mt.id << ',' << kind << ',' << c.strain[i] << ',' << c.ratio[i] << ',' << c.normal_strain[i] << ','
-                << c.base_ratio[i] << '\n';
+            out << '"' << id << "\"," << kind << ',' << c.strain[i] << ',' << c.ratio[i] << ',' << c.normal_strain[i]
+                << ',' << c.base_ratio[i] << '\n';
         };
         for (unsigned int k = 0; k < R; ++k)
           write("baseline_" + std::to_string(k + 1), baseline[t][k]);
@@ -1146,13 +1299,14 @@ namespace interlock::dem
     }
     {
       std::ofstream out(fs::path(output_directory) / "comparison.csv");
-      out << "test,geogrid,sigma_n_kPa,held_out,feature,measured,simulated,scatter,z\n";
+      out << "test,replicates,geogrid,sigma_n_kPa,held_out,feature,measured,simulated,scatter,z\n";
       for (const TestComparison &c : report.tests)
         for (std::size_t f = 0; f < n_feat; ++f)
         {
           const double m = c.measured.values()[f], s = c.simulated.values()[f], sc = c.scatter.values()[f];
-          out << c.test_id << ',' << c.geogrid << ',' << 1e-3 * c.normal_stress << ',' << c.held_out << ','
-              << ShearFeatures::names()[f] << ',' << m << ',' << s << ',' << sc << ',' << (m - s) / sc << '\n';
+          out << '"' << c.test_id << "\"," << c.replicates << ',' << c.geogrid << ',' << 1e-3 * c.normal_stress << ','
+              << c.held_out << ',' << ShearFeatures::names()[f] << ',' << m << ',' << s << ',' << sc << ','
+              << (m - s) / sc << '\n';
         }
     }
     {
@@ -1173,8 +1327,9 @@ namespace interlock::dem
     // The report.
     std::ostringstream md;
     md << "# Interlock diagnose: " << data.name << "\n\n";
-    md << "Data set `" << data.directory << "`: " << data.tests.size() << " test(s). Model: the direct shear scenario of "
-       << "the given .prm, each condition run on " << R << " specimen realisation(s) (seeds " << seed0 << "–"
+    md << "Data set `" << data.directory << "`: " << data.tests.size() << " test(s) in " << tests.size()
+       << " condition(s) (replicate curves of one geogrid and σn are compared as their mean). Model: the direct "
+       << "shear scenario of the given .prm, each condition run on " << R << " specimen realisation(s) (seeds " << seed0 << "–"
        << seed0 + R - 1 << "); " << report.simulations << " simulations run by this call.\n\n";
     md << "## Verdict\n\n";
     if (!report.significant)
@@ -1203,10 +1358,11 @@ namespace interlock::dem
       md << '\n';
     }
     md << "## What the simulation gets wrong\n\n";
-    md << "Scatter: τ/σn " << fmt(s_ratio) << " between realisations and " << fmt(e_ratio)
+    md << "Scatter: τ/σn " << fmt(s_ratio) << " " << between << " and " << fmt(e_ratio)
        << " noise in the data; normal strain " << fmt(s_normal) << " and " << fmt(e_normal)
-       << ". Errors are RMS curve differences over each test's common strain range in units of that scatter "
-          "(features only: RMS of the feature z-scores); about 1 means agreement.\n\n";
+       << ". Errors are RMS curve differences over each condition's common strain range, the mean of its n "
+          "replicate curves against the mean of the realisations, in units of their scatter s²(1/n + 1/R) + "
+          "noise²/n (features only: RMS of the feature z-scores); about 1 means agreement.\n\n";
     md << "| test | σn (kPa) | held out | error before | error after | peak τ/σn meas. | sim. | residual meas. | sim. | "
           "max ε_n meas. | sim. | stiffness meas. | sim. |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const TestComparison &c : report.tests)
@@ -1262,73 +1418,98 @@ namespace interlock::dem
                                            std::ostream &log)
   {
     fs::create_directories(directory);
-    const DirectShearScenarioParameters    p = [&]() {
-      std::string text;
-      return variant(model, sp.hidden, text);
-    }();
+    DiagnoseParameters dp;
+    dp.parse(model);
+    Runner                              runner(dp.parallel_runs, input_directory, log);
+    std::string                         variant_text;
+    const DirectShearScenarioParameters p = variant(model, sp.hidden, variant_text);
+    std::string                         hidden;
+    for (const ModelSetting &h : sp.hidden)
+      hidden += (hidden.empty() ? "" : "; ") + h.subsection + "/" + h.entry + " = " + h.value;
+
+    // The specimens (prepared with the model as given), one per replicate: kept in the specimen
+    // directory when one is given (reused when model and seed match), else made next to the
+    // data and removed.
+    std::vector<std::string> specimen_dirs;
+    std::vector<Job>         prep, shear;
+    for (unsigned int replicate = 0; replicate < sp.replicates; ++replicate)
+    {
+      const unsigned int seed = sp.specimen_seed + replicate;
+      std::string        text;
+      Job                job;
+      job.parameters = variant(model, {{"Specimen", "Seed", std::to_string(seed)}}, text);
+      job.parameters.simulation.progress = false;
+      const fs::path dir = sp.specimen_directory.empty() ?
+                             fs::path(directory) / ("specimen_" + std::to_string(seed)) :
+                             fs::path(sp.specimen_directory) /
+                               ("data_" + configuration_name(sp.geogrid) + "_seed" + std::to_string(seed));
+      specimen_dirs.push_back(dir.string());
+      job.specimen     = dir.string();
+      job.test.geogrid = sp.geogrid;
+      job.prepare      = true;
+      job.key = text + "\nconfiguration = " + sp.geogrid + "\nstate format = " +
+                std::to_string(Simulation::saved_state_version());
+      std::ifstream     old_key(dir / "key.txt");
+      const std::string stored((std::istreambuf_iterator<char>(old_key)), std::istreambuf_iterator<char>());
+      if (stored != job.key || !fs::exists(dir / "specimen.h5"))
+        prep.push_back(job);
+      for (const double sigma : sp.normal_stresses)
+      {
+        Job test;
+        test.parameters                     = p;
+        test.parameters.simulation.progress = false;
+        test.specimen = (dir / "specimen.h5").string();
+        test.test     = {sp.geogrid, sigma};
+        test.key      = "synthetic data\n" + variant_text + "\nspecimen = " + test.specimen + "\ntest = " +
+                   test.test.label();
+        shear.push_back(std::move(test));
+      }
+    }
+    runner.run(prep, "synthetic data: preparing specimens");
+    for (const Job &job : prep)
+      std::ofstream(fs::path(job.specimen) / "key.txt") << job.key;
+    runner.run(shear, "synthetic data");
+
+    // The curves, sampled at irregular strains with noise, in the order of replicate and σn.
     std::mt19937                           rng(sp.noise_seed);
     std::normal_distribution<double>       gauss(0., 1.);
     std::uniform_real_distribution<double> u(0.5, 1.5);
-    std::string                            hidden;
-    for (const ModelSetting &h : sp.hidden)
-      hidden += (hidden.empty() ? "" : "; ") + h.subsection + "/" + h.entry + " = " + h.value;
-    for (unsigned int replicate = 0; replicate < sp.replicates; ++replicate)
+    for (std::size_t k = 0; k < shear.size(); ++k)
     {
-      // The specimen (prepared with the model as given): kept in the specimen directory when
-      // one is given (reused when model and seed match), else made next to the data and removed.
-      const unsigned int                  seed = sp.specimen_seed + replicate;
-      std::string                         text;
-      const DirectShearScenarioParameters spec = variant(model, {{"Specimen", "Seed", std::to_string(seed)}}, text);
-      std::ostringstream                  quiet;
-      const fs::path spec_dir = sp.specimen_directory.empty() ?
-                                  fs::path(directory) / "specimen" :
-                                  fs::path(sp.specimen_directory) /
-                                    ("data_" + configuration_name(sp.geogrid) + "_seed" + std::to_string(seed));
-      const std::string key = text + "\nconfiguration = " + sp.geogrid + "\nstate format = " +
-                              std::to_string(Simulation::saved_state_version());
-      std::ifstream     old_key(spec_dir / "key.txt");
-      const std::string stored((std::istreambuf_iterator<char>(old_key)), std::istreambuf_iterator<char>());
-      const std::string specimen = (spec_dir / "specimen.h5").string();
-      if (stored != key || !fs::exists(specimen))
+      const unsigned int  replicate = static_cast<unsigned int>(k / sp.normal_stresses.size());
+      const ShearCurve   &c         = shear[k].curve;
+      const ShearTestCase test      = shear[k].test;
+      MeasuredTest        m;
+      m.geogrid       = sp.geogrid;
+      m.normal_stress = test.normal_stress;
+      m.metadata      = {{"source", "Interlock direct shear model"},
+                         {"provenance", sp.provenance},
+                         {"specimen", "model specimen, seed " + std::to_string(sp.specimen_seed + replicate)},
+                         {"shearing_rate_mm_per_s", fmt(1e3 * p.shear.shear_speed)},
+                         {"noise", "tau/sigma_n and base stress ratio " + fmt(sp.noise_ratio) + ", normal strain " +
+                                     fmt(sp.noise_normal_strain)},
+                         {"hidden_extension", hidden.empty() ? "none (the model as given)" : hidden}};
+      std::vector<double> at;
+      for (double e = sp.strain_step * u(rng); e < c.strain.back(); e += sp.strain_step * u(rng))
+        at.push_back(e);
+      const std::vector<double> ratio  = interpolate(c.strain, c.ratio, at);
+      const std::vector<double> normal = interpolate(c.strain, c.normal_strain, at);
+      const std::vector<double> base   = interpolate(c.strain, c.base_ratio, at);
+      for (std::size_t i = 0; i < at.size(); ++i)
       {
-        prepare_shear_specimen(spec, sp.geogrid, spec_dir.string(), input_directory, "", quiet);
-        std::ofstream(spec_dir / "key.txt") << key;
+        m.curve.strain.push_back(at[i]);
+        m.curve.ratio.push_back(ratio[i] + sp.noise_ratio * gauss(rng));
+        m.curve.normal_strain.push_back(normal[i] + sp.noise_normal_strain * gauss(rng));
+        if (sp.base_stress)
+          m.curve.base_ratio.push_back(base[i] + sp.noise_ratio * gauss(rng));
       }
-      for (const double sigma : sp.normal_stresses)
-      {
-        const ShearTestCase   test{sp.geogrid, sigma};
-        const ShearCurve      c = curve_of(run_direct_shear_test(p, specimen, test, "", quiet));
-        MeasuredTest          m;
-        m.geogrid       = sp.geogrid;
-        m.normal_stress = sigma;
-        m.metadata      = {{"source", "Interlock direct shear model"},
-                           {"provenance", sp.provenance},
-                           {"specimen", "model specimen, seed " + std::to_string(seed)},
-                           {"shearing_rate_mm_per_s", fmt(1e3 * p.shear.shear_speed)},
-                           {"noise", "tau/sigma_n and base stress ratio " + fmt(sp.noise_ratio) + ", normal strain " +
-                                       fmt(sp.noise_normal_strain)},
-                           {"hidden_extension", hidden.empty() ? "none (the model as given)" : hidden}};
-        std::vector<double> at;
-        for (double e = sp.strain_step * u(rng); e < c.strain.back(); e += sp.strain_step * u(rng))
-          at.push_back(e);
-        const std::vector<double> ratio = interpolate(c.strain, c.ratio, at);
-        const std::vector<double> normal = interpolate(c.strain, c.normal_strain, at);
-        const std::vector<double> base   = interpolate(c.strain, c.base_ratio, at);
-        for (std::size_t k = 0; k < at.size(); ++k)
-        {
-          m.curve.strain.push_back(at[k]);
-          m.curve.ratio.push_back(ratio[k] + sp.noise_ratio * gauss(rng));
-          m.curve.normal_strain.push_back(normal[k] + sp.noise_normal_strain * gauss(rng));
-          if (sp.base_stress)
-            m.curve.base_ratio.push_back(base[k] + sp.noise_ratio * gauss(rng));
-        }
-        const std::string name = test.label() + (sp.replicates > 1 ? "_" + std::to_string(replicate + 1) : "");
-        write_measured_test(m, (fs::path(directory) / (name + ".csv")).string());
-        log << "synthetic data: " << name << " written (" << at.size() << " points)\n";
-      }
-      if (sp.specimen_directory.empty())
-        fs::remove_all(spec_dir);
+      const std::string name = test.label() + (sp.replicates > 1 ? "_" + std::to_string(replicate + 1) : "");
+      write_measured_test(m, (fs::path(directory) / (name + ".csv")).string());
+      log << "synthetic data: " << name << " written (" << at.size() << " points)\n";
     }
+    if (sp.specimen_directory.empty())
+      for (const std::string &dir : specimen_dirs)
+        fs::remove_all(dir);
     return read_measured_data(directory);
   }
 

@@ -53,6 +53,7 @@ namespace interlock::dem
     unsigned int             fit_candidates = 2; ///< fit this many of the best-ranked
     std::vector<double>      held_out_stresses;  ///< Pa; empty: the middle σ_n of each configuration
     double                   significance = 1.5;  ///< a discrepancy is real above this many scatters
+    bool                     replicate_scatter = true; ///< pool the data replicates' spread into the scatter
     unsigned int             max_evaluations = 6; ///< of the 1-D search, per fitted candidate
     unsigned int             parallel_runs = 0;  ///< simulations at a time; 0: one per core
     double                   strain_step = 0.0025; ///< of the common strain grid
@@ -66,7 +67,8 @@ namespace interlock::dem
   /** One test compared with the model. */
   struct TestComparison
   {
-    std::string   test_id;
+    std::string   test_id;        ///< the ids of the condition's replicate tests, joined by " + "
+    unsigned int  replicates = 1; ///< measured curves compared as their mean
     std::string   geogrid;
     double        normal_stress = 0.;
     bool          held_out = false;

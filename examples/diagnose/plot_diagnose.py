@@ -3,7 +3,7 @@
 
   /usr/bin/python3 examples/diagnose/plot_diagnose.py OUTPUT_DIRECTORY
 
-overlay.png: per test, tau/sigma_n, normal strain (and the base stress ratio where the data
+overlay.png: per condition (its replicate tests together), tau/sigma_n, normal strain (and the base stress ratio where the data
 have it) against shear strain, measured (points)
 against the baseline's realisations (thin) and the extended model (thick), if a cause was named.
 candidates.png: the share of the discrepancy each candidate's signature explains, and the
@@ -20,6 +20,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 
+def title(test):
+    """A condition's replicates ("a_1 + a_2 + ...") by their common stem and their number."""
+    ids = test.split(" + ")
+    if len(ids) == 1:
+        return test
+    stem = os.path.commonprefix(ids).rstrip("_-")
+    return f"{stem or ids[0]} ({len(ids)} replicates)"
+
+
 def main(directory):
     curves = defaultdict(lambda: defaultdict(lambda: ([], [], [], [])))
     with open(os.path.join(directory, "curves.csv")) as f:
@@ -30,13 +39,13 @@ def main(directory):
             c[2].append(100 * float(row["normal_strain"]))
             c[3].append(float(row.get("base_stress_ratio", "nan")))
     tests = sorted(curves)
-    has_base = any(v == v for t in tests for v in curves[t]["measured"][3])
+    has_base = any(v == v for t in tests for k in curves[t] if k.startswith("measured") for v in curves[t][k][3])
     rows = 3 if has_base else 2
     fig, axes = plt.subplots(rows, len(tests), figsize=(4 * len(tests), 3.2 * rows + 0.1), squeeze=False, sharex=True)
     for j, test in enumerate(tests):
         for kind, (x, ratio, normal, base) in sorted(curves[test].items()):
-            if kind == "measured":
-                style = dict(ls="none", marker="o", ms=3, color="k", label="measured")
+            if kind.startswith("measured"):  # replicates: measured, measured_2, ...
+                style = dict(ls="none", marker="o", ms=3, color="k", label="measured" if kind == "measured" else None)
             elif kind.startswith("extended"):
                 style = dict(lw=1.6, color="C3", label="extended model" if kind == "extended_1" else None)
             else:
@@ -45,7 +54,7 @@ def main(directory):
             axes[1][j].plot(x, normal, **style)
             if has_base:
                 axes[2][j].plot(x, base, **style)
-        axes[0][j].set_title(test)
+        axes[0][j].set_title(title(test), fontsize=10)
         axes[rows - 1][j].set_xlabel("shear strain (%)")
     axes[0][0].set_ylabel("τ/σn")
     axes[1][0].set_ylabel("normal strain (%, dilation +)")

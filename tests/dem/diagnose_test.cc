@@ -1,13 +1,13 @@
 // The model-data loop must find an effect hidden in data: synthetic "measured" direct shear
 // curves are made with Interlock itself, one extension switched on at a value drawn here from a
-// seeded generator (the loop sees only the data and the baseline model), on a specimen the
-// loop never uses (seeds 101 and 102: two replicates per condition; the loop's are 1-3), with
-// measurement noise and irregular strain spacing. The loop must name the hidden mechanism, recover its value within the stated
-// tolerance and gain on the held-out tests more than the scatter. A negative control (no
-// hidden effect) must report no significant discrepancy.
+// seeded generator (the loop sees only the data and the baseline model), on specimens the
+// loop never uses (seeds 101-104: four replicates per condition; the loop's are 1-3), with
+// measurement noise and irregular strain spacing. The loop must name the hidden mechanism,
+// recover its value within the stated tolerance and gain on the held-out tests more than the
+// scatter. A negative control (no hidden effect) must report no significant discrepancy.
 //   Model: examples/diagnose/model.prm (spheres, about 4 s a test); 3 normal stresses,
 //   the middle one held out. The runs of the baseline and the signature probes are shared by
-//   the cases (the loop caches them in-process), so the suite takes 9-11 min on 2 cores.
+//   the cases (the loop caches them in-process), so the suite takes 9-11 min on 2 cores (8.7 min with the specimens kept).
 
 #include <dem/diagnose.h>
 
@@ -60,7 +60,7 @@ namespace
       sp.hidden.push_back(c.hidden);
     }
     sp.noise_seed         = noise_seed;
-    sp.replicates         = 2; // two specimens per condition, as a lab repeats a test
+    sp.replicates         = 4; // four specimens per condition (101-104), as a lab repeats a test
     sp.specimen_directory = work + "/specimens";
     const std::string data_dir = work + "/" + c.name + "/data";
     fs::remove_all(data_dir);
@@ -92,9 +92,10 @@ namespace
 } // namespace
 
 // Each hidden value is drawn from a generator seeded per case, in a range where the effect is
-// larger than the tiny model's realisation scatter. Tolerance 30 %: the data are one specimen
-// realisation (the loop's are others), and that alone moves the fitted value by about 20 % in
-// this 300-grain model (the jackknife uncertainty the loop reports, e.g. +-0.084 on mu_r 0.13).
+// larger than the tiny model's realisation scatter. Tolerance 30 %: specimens differ in how much
+// they respond to a mechanism (mu_r = 0.164 raised the mean tau/sigma_n of nine specimens by
+// 0.20-0.44, docs/model_data.md), so the four data specimens against the loop's three move the
+// fitted value by about 19 % (1 sigma) in this 300-grain model.
 constexpr double tolerance = 0.30;
 
 TEST(ModelDataLoop, FindsHiddenRollingResistance)
@@ -115,12 +116,12 @@ TEST(ModelDataLoop, FindsHiddenFrictionDecay)
 // Box-wall friction drawn in [0.2, 0.4] (the model's walls are smooth). On tau and dilation
 // alone its signature is that of rolling resistance in this box (docs/model_data.md); the base
 // stress ratio the data carry (what reaches the bottom past the walls) tells them apart, and
-// the loop names it. Its value is the weak point: measured 0.199 for 0.32 hidden (and 0.09 for
-// 0.16 with the range [0.1, 0.2]), 38-44 % low, beyond the reported uncertainty, which counts
-// the model's realisations but not the data's own specimen. The cause is measured
-// (docs/model_data.md, "Why the wall friction comes out low"): the response to wall friction
-// differs from specimen to specimen, the data's two are weak responders and one of the loop's
-// three jams. The tolerance here is 50 %, and the issue's 20 % is not met for this mechanism.
+// the loop names it. Its value is the weak point: measured 0.203 for 0.32 hidden with four data
+// specimens (0.199 with two; 0.09 for 0.16 with the range [0.1, 0.2]), 37-44 % low, beyond the
+// reported uncertainty. The cause is measured (docs/model_data.md, "Why the wall friction
+// comes out low"): the response to wall friction differs from specimen to specimen, the data's
+// four respond less than the loop's three, one of which (seed 3) jams. The tolerance here is
+// 50 %, and the issue's 20 % is not met for this mechanism.
 TEST(ModelDataLoop, FindsHiddenWallFriction)
 {
   Case c{"walls", "wall friction", {"Contact/Walls", "Friction coefficient", ""}, draw(13, 0.2, 0.4)};
@@ -142,4 +143,8 @@ TEST(ModelDataLoop, NoFalseDiscoveryWithoutHiddenEffect)
               r.named >= 0 ? r.candidates[r.named].mechanism.name.c_str() : "no cause named");
   EXPECT_FALSE(r.significant);
   EXPECT_LT(r.named, 0);
+  // Twelve tests, three conditions: each sigma_n's four replicates are compared as their mean.
+  ASSERT_EQ(r.tests.size(), 3u);
+  for (const TestComparison &t : r.tests)
+    EXPECT_EQ(t.replicates, 4u) << t.test_id;
 }
