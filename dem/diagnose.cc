@@ -81,9 +81,10 @@ namespace interlock::dem
     prm.declare_entry("Held-out normal stresses", "", List(Double(0.), 0, 100, ","),
                       "Normal stresses (kPa) whose tests are held out of the fit and score it; empty: the "
                       "middle sigma_n of each configuration (the highest of two).");
-    prm.declare_entry("Significance", "1.5", Double(0.),
+    prm.declare_entry("Significance", "2.0", Double(0.),
                       "A discrepancy is real when the RMS curve error exceeds this many scatters "
-                      "(simulation realisations and the data's noise together).");
+                      "(simulation realisations, data replicates and the data's noise together). In the "
+                      "test model, 0 of 20 draws of the baseline's own data reached 2.0 (docs/model_data.md).");
     prm.declare_entry("Replicate scatter", "true", Bool(),
                       "Pool the spread between a condition's replicate tests (the data's own specimens) with "
                       "the spread between the realisations, weighted by their degrees of freedom (n - 1 and "

@@ -52,7 +52,7 @@ namespace interlock::dem
     std::vector<std::string> candidates;         ///< empty: the whole catalogue
     unsigned int             fit_candidates = 2; ///< fit this many of the best-ranked
     std::vector<double>      held_out_stresses;  ///< Pa; empty: the middle σ_n of each configuration
-    double                   significance = 1.5;  ///< a discrepancy is real above this many scatters
+    double                   significance = 2.0;  ///< a discrepancy is real above this many scatters
     bool                     replicate_scatter = true; ///< pool the data replicates' spread into the scatter
     unsigned int             max_evaluations = 6; ///< of the 1-D search, per fitted candidate
     unsigned int             parallel_runs = 0;  ///< simulations at a time; 0: one per core

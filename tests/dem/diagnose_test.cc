@@ -139,7 +139,7 @@ TEST(ModelDataLoop, FindsHiddenWallFriction)
 TEST(ModelDataLoop, NoFalseDiscoveryWithoutHiddenEffect)
 {
   const DiagnoseReport r = run_case(Case{"control", "", {}, 0.}, 4);
-  std::printf("control: RMS error %.3f scatters (threshold 1.5), %s\n", r.overall_error,
+  std::printf("control: RMS error %.3f scatters (threshold 2.0), %s\n", r.overall_error,
               r.named >= 0 ? r.candidates[r.named].mechanism.name.c_str() : "no cause named");
   EXPECT_FALSE(r.significant);
   EXPECT_LT(r.named, 0);
