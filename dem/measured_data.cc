@@ -336,9 +336,13 @@ namespace interlock::dem
       set.tests.push_back(read_test(f));
     for (std::size_t a = 0; a < set.tests.size(); ++a)
       for (std::size_t b = a + 1; b < set.tests.size(); ++b)
-        if (set.tests[a].geogrid == set.tests[b].geogrid && set.tests[a].normal_stress == set.tests[b].normal_stress)
+        // Curves of one condition are replicates, compared as their mean (docs/model_data.md);
+        // a test of features only cannot join them.
+        if (set.tests[a].geogrid == set.tests[b].geogrid && set.tests[a].normal_stress == set.tests[b].normal_stress &&
+            !(set.tests[a].has_curve() && set.tests[b].has_curve()))
           set.warnings.push_back("tests " + set.tests[a].id + " and " + set.tests[b].id +
-                                 " share a condition; both are compared, the fit weighs them equally");
+                                 " share a condition, but one gives features only: they are compared separately, "
+                                 "the fit weighs them equally");
     if (set.tests.size() == 1)
       set.warnings.push_back("a single test: no condition can be held out, so no held-out gain can be measured");
     return set;
