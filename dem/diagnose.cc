@@ -315,6 +315,38 @@ namespace interlock::dem
       unsigned int  simulations_ = 0;
     };
 
+    /**
+     * Prepare, through @p runner, the specimens of @p model with seeds @p seeds for @p config
+     * in @p directories (one per seed), unless a directory already holds one of the same key.
+     * The specimen depends on the Simulation, Contact and Specimen entries only, but the whole
+     * model is the key: safe, and a changed model simply prepares again.
+     */
+    void prepare_specimens(Runner &runner, dealii::ParameterHandler &model, const std::string &config,
+                           const std::vector<unsigned int> &seeds, const std::vector<fs::path> &directories,
+                           const std::string &stage)
+    {
+      std::vector<Job> prep;
+      for (std::size_t k = 0; k < seeds.size(); ++k)
+      {
+        std::string text;
+        Job         job;
+        job.parameters = variant(model, {{"Specimen", "Seed", std::to_string(seeds[k])}}, text);
+        job.parameters.simulation.progress = false;
+        job.specimen     = directories[k].string();
+        job.test.geogrid = config;
+        job.prepare      = true;
+        job.key = text + "\nconfiguration = " + config + "\nstate format = " +
+                  std::to_string(Simulation::saved_state_version());
+        std::ifstream     old_key(directories[k] / "key.txt");
+        const std::string stored((std::istreambuf_iterator<char>(old_key)), std::istreambuf_iterator<char>());
+        if (stored != job.key || !fs::exists(directories[k] / "specimen.h5"))
+          prep.push_back(std::move(job));
+      }
+      runner.run(prep, stage);
+      for (const Job &job : prep)
+        std::ofstream(fs::path(job.specimen) / "key.txt") << job.key;
+    }
+
     // ---- Statistics ---------------------------------------------------------------------
 
     double mean(const std::vector<double> &v)
@@ -391,46 +423,40 @@ namespace interlock::dem
      *  stress) missing from one replicate is compared on none, with a warning. */
     void compare_replicates_as_mean(TestData &d, const double smoothing, std::vector<std::string> &warnings)
     {
-      const double        n = static_cast<double>(d.replicates.size());
-      std::vector<double> f(ShearFeatures::names().size(), 0.);
       for (const MeasuredTest *r : d.replicates)
       {
-        const GridCurve g = on_grid(r->curve, d.grid);
-        d.replicate_curves.push_back(g);
-        if (d.measured.ratio.empty())
-          d.measured = g;
-        else
-        {
-          for (std::size_t i = 0; i < d.grid.size(); ++i)
-            d.measured.ratio[i] += g.ratio[i];
-          // A part missing from one replicate is compared on none.
-          auto add = [&](std::vector<double> &sum, const std::vector<double> &v) {
-            if (v.empty())
-              sum.clear();
-            for (std::size_t i = 0; i < sum.size(); ++i)
-              sum[i] += v[i];
-          };
-          add(d.measured.normal, g.normal);
-          add(d.measured.base, g.base);
-        }
+        d.replicate_curves.push_back(on_grid(r->curve, d.grid));
         d.replicate_features.push_back(shear_features(r->curve, d.grid, smoothing));
-        const std::vector<double> v = d.replicate_features.back().values();
-        for (std::size_t k = 0; k < f.size(); ++k)
-          f[k] += v[k] / n;
       }
-      for (std::vector<double> *part : {&d.measured.ratio, &d.measured.normal, &d.measured.base})
-        for (double &x : *part)
+      const double n = static_cast<double>(d.replicates.size());
+      // The mean of one part over the replicates; empty when one of them lacks it.
+      const auto mean_of = [&](std::vector<double> GridCurve::*part, const std::string &what) {
+        std::vector<double> sum(d.grid.size(), 0.);
+        bool                some = false, all = true;
+        for (const GridCurve &g : d.replicate_curves)
+        {
+          const std::vector<double> &v = g.*part;
+          some |= !v.empty();
+          all &= !v.empty();
+          for (std::size_t i = 0; i < v.size(); ++i)
+            sum[i] += v[i];
+        }
+        if (some && !all)
+          warnings.push_back("replicates " + d.id + ": not every one has the " + what +
+                             "; it is compared on none of them");
+        if (!all)
+          return std::vector<double>();
+        for (double &x : sum)
           x /= n;
-      const auto some = [&](bool (ShearCurve::*has)() const) {
-        return std::any_of(d.replicates.begin(), d.replicates.end(),
-                           [&](const MeasuredTest *r) { return (r->curve.*has)(); });
+        return sum;
       };
-      if (d.measured.normal.empty() && some(&ShearCurve::has_normal_strain))
-        warnings.push_back("replicates " + d.id + ": not every one has the normal strain; it is compared on none "
-                           "of them");
-      if (d.measured.base.empty() && some(&ShearCurve::has_base_ratio))
-        warnings.push_back("replicates " + d.id + ": not every one has the base stress; it is compared on none "
-                           "of them");
+      d.measured.ratio  = mean_of(&GridCurve::ratio, "shear stress ratio");
+      d.measured.normal = mean_of(&GridCurve::normal, "normal strain");
+      d.measured.base   = mean_of(&GridCurve::base, "base stress");
+      std::vector<double> f(ShearFeatures::names().size(), 0.);
+      for (const ShearFeatures &rf : d.replicate_features)
+        for (std::size_t k = 0; k < f.size(); ++k)
+          f[k] += rf.values()[k] / n;
       for (std::size_t k = 0; k < f.size(); ++k)
       {
         d.measured_features.set(ShearFeatures::names()[k], f[k]);
@@ -521,34 +547,17 @@ namespace interlock::dem
       configurations.insert(t.geogrid);
     const unsigned int     seed0 = static_cast<unsigned int>(std::stoul(get_entry(model, "Specimen", "Seed")));
     std::map<std::pair<std::string, unsigned int>, std::string> specimen_of;
+    for (const std::string &config : configurations)
     {
-      std::vector<Job> prep;
-      for (const std::string &config : configurations)
-        for (unsigned int k = 0; k < R; ++k)
-        {
-          const std::vector<Setting> s = {{"Specimen", "Seed", std::to_string(seed0 + k)}};
-          std::string text;
-          Job         job;
-          job.parameters                    = variant(model, s, text);
-          job.parameters.simulation.progress = false;
-          const fs::path dir = fs::path(spec_dir) / (configuration_name(config) + "_seed" + std::to_string(seed0 + k));
-          job.specimen      = dir.string();
-          job.test.geogrid  = config;
-          job.prepare       = true;
-          // The specimen depends on the Simulation, Contact and Specimen entries only, but the
-          // whole model is the key: safe, and a changed model simply prepares again.
-          job.key = text + "\nconfiguration = " + config + "\nstate format = " +
-                    std::to_string(Simulation::saved_state_version());
-          specimen_of[{config, k}] = (dir / "specimen.h5").string();
-          std::ifstream old_key(dir / "key.txt");
-          const std::string stored((std::istreambuf_iterator<char>(old_key)), std::istreambuf_iterator<char>());
-          if (stored == job.key && fs::exists(dir / "specimen.h5"))
-            continue;
-          prep.push_back(std::move(job));
-        }
-      runner.run(prep, "preparing specimens");
-      for (const Job &job : prep)
-        std::ofstream(fs::path(job.specimen) / "key.txt") << job.key;
+      std::vector<unsigned int> config_seeds;
+      std::vector<fs::path>     dirs;
+      for (unsigned int k = 0; k < R; ++k)
+      {
+        config_seeds.push_back(seed0 + k);
+        dirs.push_back(fs::path(spec_dir) / (configuration_name(config) + "_seed" + std::to_string(seed0 + k)));
+        specimen_of[{config, k}] = (dirs.back() / "specimen.h5").string();
+      }
+      prepare_specimens(runner, model, config, config_seeds, dirs, "preparing specimens");
     }
 
     // Run a parameter variant on tests (indices) and realisations; curves[test][realisation].
@@ -694,8 +703,10 @@ namespace interlock::dem
       scale_normal[t] = scatter_of(t, s_normal, e_normal, 1e-5);
       scale_base[t]   = scatter_of(t, s_base, e_base, 1e-3);
     }
-    const std::string between = dp.replicate_scatter && dof_ratio > tests.size() * (R - 1.) + 0.5 ?
-                                  "between realisations and replicates" : "between realisations";
+    const bool pooled_replicates =
+      dp.replicate_scatter &&
+      std::any_of(tests.begin(), tests.end(), [](const TestData &d) { return d.replicate_curves.size() > 1; });
+    const std::string between = pooled_replicates ? "between realisations and replicates" : "between realisations";
     log << "diagnose: scatter of tau/sigma_n " << fmt(s_ratio) << " " << between << ", noise " << fmt(e_ratio)
         << " in the data; normal strain " << fmt(s_normal) << " and " << fmt(e_normal) << "; base stress ratio "
         << fmt(s_base) << " and " << fmt(e_base) << '\n';
@@ -1058,6 +1069,13 @@ namespace interlock::dem
 
     // How much the held-out error would change with other realisations (jackknife).
     const double gain_scatter = jackknife(held_out.empty() ? calibration : held_out, baseline);
+    // A fit's uncertainty: the jackknife counts the model's R specimens; the data's own n (the
+    // calibration conditions' mean number of replicates) move the fit as much per specimen,
+    // R/n times the variance (the same specimen population).
+    double n_data = 0.;
+    for (const std::size_t t : calibration)
+      n_data += static_cast<double>(tests[t].replicates.size()) / calibration.size();
+    const double data_specimens_factor = std::sqrt(1. + R / n_data);
 
     // Fit the leading candidates: a 1-D search (parabolic steps from the signature's estimate).
     unsigned int n_fitted = 0;
@@ -1191,12 +1209,7 @@ namespace interlock::dem
         // The curvature: of the least-squares parabola through every value tried (the three
         // best alone can be nearly collinear in a noisy objective).
         const double curvature = parabola(c.value)(2);
-        // The jackknife counts the model's R specimens; the data's own n specimens move the
-        // fit as much per specimen, R/n times the variance (same specimen population).
-        double n_data = 0.;
-        for (const std::size_t t : calibration)
-          n_data += static_cast<double>(tests[t].replicates.size()) / calibration.size();
-        c.uncertainty = curvature > 0. ? std::sqrt(sigma_j / curvature) * std::sqrt(1. + R / n_data) : nan;
+        c.uncertainty = curvature > 0. ? std::sqrt(sigma_j / curvature) * data_specimens_factor : nan;
       }
       c.calibration_before = rms_error(calibration, baseline);
       c.calibration_after  = std::sqrt(J.at(c.value));
@@ -1431,29 +1444,18 @@ namespace interlock::dem
     // The specimens (prepared with the model as given), one per replicate: kept in the specimen
     // directory when one is given (reused when model and seed match), else made next to the
     // data and removed.
-    std::vector<std::string> specimen_dirs;
-    std::vector<Job>         prep, shear;
+    std::vector<unsigned int> seeds;
+    std::vector<fs::path>     specimen_dirs;
+    std::vector<Job>          shear;
     for (unsigned int replicate = 0; replicate < sp.replicates; ++replicate)
     {
       const unsigned int seed = sp.specimen_seed + replicate;
-      std::string        text;
-      Job                job;
-      job.parameters = variant(model, {{"Specimen", "Seed", std::to_string(seed)}}, text);
-      job.parameters.simulation.progress = false;
-      const fs::path dir = sp.specimen_directory.empty() ?
-                             fs::path(directory) / ("specimen_" + std::to_string(seed)) :
-                             fs::path(sp.specimen_directory) /
-                               ("data_" + configuration_name(sp.geogrid) + "_seed" + std::to_string(seed));
-      specimen_dirs.push_back(dir.string());
-      job.specimen     = dir.string();
-      job.test.geogrid = sp.geogrid;
-      job.prepare      = true;
-      job.key = text + "\nconfiguration = " + sp.geogrid + "\nstate format = " +
-                std::to_string(Simulation::saved_state_version());
-      std::ifstream     old_key(dir / "key.txt");
-      const std::string stored((std::istreambuf_iterator<char>(old_key)), std::istreambuf_iterator<char>());
-      if (stored != job.key || !fs::exists(dir / "specimen.h5"))
-        prep.push_back(job);
+      const fs::path     dir  = sp.specimen_directory.empty() ?
+                                  fs::path(directory) / ("specimen_" + std::to_string(seed)) :
+                                  fs::path(sp.specimen_directory) /
+                                    ("data_" + configuration_name(sp.geogrid) + "_seed" + std::to_string(seed));
+      seeds.push_back(seed);
+      specimen_dirs.push_back(dir);
       for (const double sigma : sp.normal_stresses)
       {
         Job test;
@@ -1466,9 +1468,7 @@ namespace interlock::dem
         shear.push_back(std::move(test));
       }
     }
-    runner.run(prep, "synthetic data: preparing specimens");
-    for (const Job &job : prep)
-      std::ofstream(fs::path(job.specimen) / "key.txt") << job.key;
+    prepare_specimens(runner, model, sp.geogrid, seeds, specimen_dirs, "synthetic data: preparing specimens");
     runner.run(shear, "synthetic data");
 
     // The curves, sampled at irregular strains with noise, in the order of replicate and σn.
@@ -1509,7 +1509,7 @@ namespace interlock::dem
       log << "synthetic data: " << name << " written (" << at.size() << " points)\n";
     }
     if (sp.specimen_directory.empty())
-      for (const std::string &dir : specimen_dirs)
+      for (const fs::path &dir : specimen_dirs)
         fs::remove_all(dir);
     return read_measured_data(directory);
   }

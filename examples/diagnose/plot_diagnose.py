@@ -3,8 +3,8 @@
 
   /usr/bin/python3 examples/diagnose/plot_diagnose.py OUTPUT_DIRECTORY
 
-overlay.png: per condition (its replicate tests together), tau/sigma_n, normal strain (and the base stress ratio where the data
-have it) against shear strain, measured (points)
+overlay.png: per condition (its replicate tests together), tau/sigma_n, normal strain (and the
+base stress ratio where the data have it) against shear strain, measured (points)
 against the baseline's realisations (thin) and the extended model (thick), if a cause was named.
 candidates.png: the share of the discrepancy each candidate's signature explains, and the
 held-out error before and after each fitted candidate.

@@ -7,7 +7,8 @@
 // scatter. A negative control (no hidden effect) must report no significant discrepancy.
 //   Model: examples/diagnose/model.prm (spheres, about 4 s a test); 3 normal stresses,
 //   the middle one held out. The runs of the baseline and the signature probes are shared by
-//   the cases (the loop caches them in-process), so the suite takes 9-11 min on 2 cores (8.7 min with the specimens kept).
+//   the cases (the loop caches them in-process), so the suite takes 9-11 min on 2 cores
+//   (8.5-8.7 min since 2026-12-24).
 
 #include <dem/diagnose.h>
 
