@@ -409,7 +409,12 @@ namespace interlock::dem
       return out;
     }
 
-    /** Wall readings averaged over an interval: a load cell's reading, not one step's force. */
+    /**
+     * Wall readings averaged over an interval, every step's forces counted: a load cell's
+     * reading (it integrates the force), not a few steps' samples of it. (Before 2026-12-24 the
+     * records took 20 samples. On one trajectory of that day's servo the largest record error
+     * was 9.1 % with 20 samples and 9.7 % with every step: the servo, not the sampling, made it.)
+     */
     struct WallReadings
     {
       double tau_upper = 0., tau_lower = 0., sigma_platen = 0., sigma_bottom = 0.;
@@ -432,16 +437,24 @@ namespace interlock::dem
       }
     };
 
-    /** Run @p n_steps in up to @p n_samples pieces, reading the walls after each. */
-    WallReadings run_sampled(Simulation &sim, const ShearBox &box, const std::uint64_t n_steps, const int n_samples)
+    /**
+     * Run @p n_steps, reading the walls after every step, and return the mean. The steps run in
+     * @p n_pieces calls of run_steps() (each starts with its own half kick), so that the
+     * trajectory does not depend on how often the walls are read.
+     */
+    WallReadings run_read(Simulation &sim, const ShearBox &box, const std::uint64_t n_steps, const int n_pieces)
     {
-      WallReadings       r;
-      const std::uint64_t piece = std::max<std::uint64_t>(1, n_steps / n_samples);
-      std::uint64_t       done  = 0;
+      WallReadings                              r;
+      const std::uint64_t                       piece = std::max<std::uint64_t>(1, n_steps / n_pieces);
+      const std::function<void(std::uint64_t)> read  = [&](const std::uint64_t s) {
+        if (s > 0) // the forces of the piece's previous step
+          r.add(sim, box);
+      };
+      std::uint64_t done = 0;
       while (done < n_steps)
       {
         const std::uint64_t now = std::min(piece, n_steps - done);
-        sim.run_steps(now);
+        sim.run_steps(now, read);
         done += now;
         r.add(sim, box);
       }
@@ -506,7 +519,7 @@ namespace interlock::dem
              "clamps) / A, the check\n"
           << "# sigma_n_platen = measured platen stress (the applied stress: tau_over_sigma_n uses it); "
              "sigma_n_plane = platen + weight of the grains above the shear plane / A\n"
-          << "# tau, tau_lower and sigma_n_platen are means of 20 readings over each record interval (as a load "
+          << "# tau, tau_lower and sigma_n_platen are means over every step of each record interval (as a load "
              "cell reads); the other columns are read at the end of the interval\n"
           << "# fabric F_ij = (1/N_c) sum n_i n_j over all sphere contacts (z vertical: the seed's F_11 is F_zz)\n"
           << "# coordination = grain-grain contacts per grain; contact_stress_zz from contacts over the specimen "
@@ -600,6 +613,8 @@ namespace interlock::dem
 
     /** Largest |σzz(contacts) − σzz(boundary)| / σzz(boundary) around the peak of a sound test. */
     constexpr double stress_check_limit = 0.05;
+    /** The largest servo error of a record (after 0.5 % strain) a constant-σ_n test may have. */
+    constexpr double servo_error_limit = 0.02;
 
     std::string summary_text(const ShearTestResult &r)
     {
@@ -619,13 +634,18 @@ namespace interlock::dem
           << "  weight of the upper grains adds " << fmt(1e-3 * r.upper_weight_stress) << " kPa on the shear plane ("
           << fmt(100. * r.upper_weight_stress / r.test.normal_stress) << " % of sigma_n)\n"
           << "  checks: servo sigma_n error max " << fmt(100. * r.servo_error) << " % (mean "
-          << fmt(100. * r.servo_mean_error) << " %) after 0.5 % strain; tau upper vs lower "
+          << fmt(100. * r.servo_mean_error) << " %) after 0.5 % strain (2 % allowed); tau upper vs lower "
           << fmt(100. * r.tau_mismatch) << " %; contact vs boundary stress " << fmt(100. * r.stress_check)
           << " % (5 % allowed); energy balance " << fmt(100. * r.energy_error) << " % of the wall work\n";
       if (r.n_geogrid_bonds > 0 && !r.series.empty())
         out << "  geogrid at the end: " << r.series.back().n_broken_bonds << " of " << r.n_geogrid_bonds
             << " bonds broken, " << r.series.back().n_parallel_broken_bonds
             << " more with the parallel bond broken and the contact bond holding (they carry no moment)\n";
+      if (r.servo_error > servo_error_limit)
+        out << "  warning: a record's platen stress strayed " << fmt(100. * r.servo_error)
+            << " % from sigma_n (2 % allowed): the test was not sheared at constant normal stress (tau/sigma_n uses "
+               "the measured platen stress; read sigma_n_platen_kPa in series.csv). Lower Direct shear/Shear speed, "
+               "or check Direct shear/Servo gain and Servo integral time (0 leaves the proportional servo's lag)\n";
       if (r.stress_check > stress_check_limit)
         out << "  warning: around the peak the contacts in the specimen carry " << fmt(100. * r.stress_check)
             << " % more or less vertical stress than the platen and base (5 % allowed): the peak is not the "
@@ -746,7 +766,7 @@ namespace interlock::dem
       {
         const double z_before = sim.walls()[system.box.platen].vertex(0).z;
         const double t_before = sim.time();
-        const double sigma    = run_sampled(sim, system.box, block, 20).sigma_platen;
+        const double sigma    = run_read(sim, system.box, block, 20).sigma_platen;
         const double z_after  = sim.walls()[system.box.platen].vertex(0).z;
         e     = std::abs(sigma - test.normal_stress) / test.normal_stress;
         creep = (z_before - z_after) / (sim.time() - t_before);
@@ -804,7 +824,7 @@ namespace interlock::dem
       {
         WallReadings readings;
         if (k > 0)
-          readings = run_sampled(sim, system.box, end_of(k) - end_of(k - 1), 20);
+          readings = run_read(sim, system.box, end_of(k) - end_of(k - 1), 20);
         else
           readings.add(sim, system.box);
         progress.update(end_of(k));
@@ -1000,7 +1020,8 @@ namespace interlock::dem
            << " % | " << fmt(r.residual_ratio, "%.3f") << " | " << fmt(100. * r.max_dilation, "%.2f") << " % | "
            << fmt(r.peak_dilation_angle, "%.1f") << " | " << (ref ? fmt(c.efficiency, "%.3f") : std::string("–")) << " | "
            << fmt(c.interface_force, "%.2f") << " | " << fmt(1e3 * c.zone_depth, "%.0f") << " | "
-           << fmt(100. * r.servo_error, "%.2f") << " % | " << fmt(100. * r.tau_mismatch, "%.1f") << " % | "
+           << fmt(100. * r.servo_error, "%.2f") << " %" << (r.servo_error > servo_error_limit ? " ⚠" : "") << " | "
+           << fmt(100. * r.tau_mismatch, "%.1f") << " % | "
            << fmt(100. * r.stress_check, "%.1f") << " %" << (r.stress_check > stress_check_limit ? " ⚠" : "") << " |\n";
       }
       md << "\nPorosity: of the specimen under the platen as shearing starts, the geogrid's spheres counted as "
@@ -1008,7 +1029,8 @@ namespace interlock::dem
             "interface force: mean normal force of contacts in the slice at the shear plane at the profile strain "
             "nearest 5 %; zone depth: furthest distance from the plane to which that profile stays 10 % above the "
             "unreinforced one. Checks: largest servo error after 0.5 % strain, |τ_upper − τ_lower| / τ_upper and "
-            "|σzz(contacts) − σzz(boundary)| / σzz(boundary) around the peak. ⚠: that check exceeds 5 %, so "
+            "|σzz(contacts) − σzz(boundary)| / σzz(boundary) around the peak. ⚠ on the servo error: a record strayed "
+            "more than 2 % from σn. ⚠ on the σ check: it exceeds 5 %, so "
             "the peak is not the specimen's response (most likely a grain jammed against a wall or the clamped "
             "geogrid: see the test's summary.txt).\n";
       log << "direct shear: written to " << dir << " (summary.csv, summary.md, one directory per test); plot with "

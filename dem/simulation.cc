@@ -455,36 +455,38 @@ namespace interlock::dem
   {
     if (servos_.empty())
       return;
-    // How fast each wall's force answers its velocity: a contact's spring gives k Δt per unit
-    // speed over the step and its dashpot η at once (η = c √(m k); with restitution < 1 it can
-    // outweigh the spring, and a servo that ignored it would overshoot every step).
+    // Each wall's elastic force (its contacts' springs: the force less the dashpots' part) and
+    // how fast it answers the wall's velocity, k Δt per unit speed over a step. The dashpots are
+    // left out of both: they answer a change of speed at once, by η per unit speed, and a servo
+    // fed the total force would have to divide its gain by Σ(k Δt + η) to stay stable, which
+    // with restitution 0.3 is ten times PFC's Σ k Δt; it then lagged a dilating specimen by
+    // 10-20 % of σ_n for several milliseconds (docs/direct_shear.md, "Normal stress").
     const double        dt = settings_.time_step;
-    std::vector<double> response(walls_.size(), 0.);
+    std::vector<double> &response = servo_response_;
+    std::vector<Vec3>   &elastic  = servo_elastic_;
+    response.assign(walls_.size(), 0.); // (no allocation after the first step)
+    elastic.assign(walls_.size(), Vec3{});
     for (std::size_t i = 0; i + 1 < wall_offset_.size(); ++i)
       for (std::uint32_t k = wall_offset_[i]; k < wall_offset_[i + 1]; ++k)
         if (norm_square(wall_force_[k]) > 0.)
         {
+          const Vec3 spring = wall_force_[k] + wall_memory_[k].dashpot_force; // the memory is on the sphere
+          elastic[wall_index_[k]] += spring;
           if (contacts_.kind == ContactLawKind::linear)
-          {
-            const LinearSpring &law = contacts_.linear_wall[spheres_.material[i]];
-            const double m = spheres_.inv_mass[i] > 0. ? 1. / spheres_.inv_mass[i] : 0.;
-            response[wall_index_[k]] += law.normal_stiffness * dt + law.damping * std::sqrt(m * law.normal_stiffness);
-          }
+            response[wall_index_[k]] += contacts_.linear_wall[spheres_.material[i]].normal_stiffness * dt;
           else
           {
-            // Hertz: the tangent stiffness at the contact's force, k = (6 F E*² R)^(1/3)
-            // (from F = (4/3) E* √R δ^(3/2), k = 2 E* √(R δ)), with its dashpot.
+            // Hertz: the tangent stiffness at the spring force, k = (6 F E*² R)^(1/3)
+            // (from F = (4/3) E* √R δ^(3/2), k = 2 E* √(R δ)).
             const HertzMindlin &law = contacts_.hertz_wall[spheres_.material[i]];
-            const double m  = spheres_.inv_mass[i] > 0. ? 1. / spheres_.inv_mass[i] : 0.;
-            const double kn = std::cbrt(6. * norm(wall_force_[k]) * law.effective_young * law.effective_young *
-                                        spheres_.radius[i]);
-            response[wall_index_[k]] += kn * dt + law.damping * std::sqrt(m * kn);
+            response[wall_index_[k]] +=
+              std::cbrt(6. * norm(spring) * law.effective_young * law.effective_young * spheres_.radius[i]) * dt;
           }
         }
     for (WallServo &s : servos_)
     {
       Wall        &w     = walls_[s.wall];
-      const double sigma = dot(w.force, s.axis) / s.area;
+      const double sigma = dot(elastic[s.wall], s.axis) / s.area;
       const double r     = response[s.wall];
       double speed = s.max_speed * (sigma > s.target_stress ? 1. : -1.); // no contact: approach
       if (r > 0.)

@@ -85,18 +85,22 @@ namespace interlock::dem
   /**
    * A PFC-style servo holding a wall at a normal stress (literature.md, "PFC-style servo"): each
    * step the wall moves along @p axis (unit, pointing away from the grains) at
-   *   v = G (σ_measured − σ_target),   G = α A / Σ_c (k_n Δt + η_c),
-   * |v| ≤ max_speed, with σ_measured = F_wall·axis / A and the sum over the wall's contacts.
-   * PFC's G = α A/(k_n N_c Δt) leaves out the dashpots η_c = c √(m k_n): with a restitution
-   * below 1 they answer a wall speed at once and can outweigh the springs, and the servo would
-   * overshoot. With no contact the wall approaches at max_speed. Servos are settings, not part
-   * of a saved state: set them again after load_state().
+   *   v = G (σ_elastic − σ_target),   G = α A / Σ_c k_n Δt,
+   * |v| ≤ max_speed, with σ_elastic = F_springs·axis / A, the wall's contact force less its
+   * dashpots' part, and the sum over the wall's contacts (PFC's gain). The dashpots (η_c =
+   * c √(m k_n), restitution below 1) are left out of the signal and of the gain: they answer a
+   * change of the wall's speed at once, so a servo fed the total force must scale its gain by
+   * Σ k_n Δt / Σ (k_n Δt + η_c) to stay stable (one tenth at restitution 0.3), and then lags a
+   * specimen whose dilation rate changes. Their force averages out over time (η times the rate of
+   * change of an overlap); servo_stress() reports the total, the load cell's reading. With no
+   * contact the wall approaches at max_speed. Servos are settings, not part of a saved state: set
+   * them again after load_state().
    *
    * A proportional servo lags a wall that must keep moving (a dilating specimen under the
    * platen): the error that drives the speed v is v / G. With integral_time T_i > 0 the servo
-   * adds the integral term, v = G (e + (1/T_i) ∫ e dt), e = σ_measured − σ_target, which
+   * adds the integral term, v = G (e + (1/T_i) ∫ e dt), e = σ_elastic − σ_target, which
    * removes that lag; the integral is held while the speed is at its limit (no wind-up).
-   * T_i should be well above the proportional loop's time constant (≈ (Δt + η/k_n) / α).
+   * T_i should be well above the proportional loop's time constant (≈ Δt / α).
    */
   struct WallServo
   {
@@ -413,6 +417,8 @@ namespace interlock::dem
     bool                       bonds_broke_ = false; ///< rebuild: broken pairs get contacts
     std::vector<int>           bond_breaks_;         ///< BondBreak flags of the last pass
     std::vector<WallServo> servos_;
+    std::vector<double>    servo_response_; ///< apply_servos()'s scratch: Σ k Δt per wall
+    std::vector<Vec3>      servo_elastic_;  ///< and the spring force per wall
     /** Set the servo-controlled walls' velocities from their forces (before the walls move). */
     void apply_servos();
     /** Spheres attached to walls: (local sphere index, wall index). */

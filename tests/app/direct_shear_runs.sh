@@ -2,11 +2,12 @@
 # The direct shear scenario as CI runs it: the quick example (an unreinforced and a TG1
 # specimen of the same grains on one levelled lower layer, the grid laid on it and clamped
 # outside the box, both compacted to the same porosity, sheared at 6.7 kPa)
-# runs; consolidation ends with the platen at rest; tau from the upper and lower halves agree
-# within 5 %; the unreinforced dense specimen shows a peak and dilation; TG1 gives the higher
-# peak tau/sigma_n, and its grid keeps most of its parallel bonds; outputs and plots exist and
-# parse. Bad input (sigma_n <= 0, a shear speed with I > 0.1, a consolidation that cannot
-# settle in the time allowed, a specimen from another box, a geogrid that does not fit) fails
+# runs; consolidation ends with the platen at rest; the servo holds sigma_n within 2 % while
+# shearing; tau from the upper and lower halves agree within 5 %; the unreinforced dense
+# specimen shows a peak and dilation; TG1 gives the higher peak tau/sigma_n, and its grid keeps
+# most of its parallel bonds; outputs and plots exist and parse. Bad input (sigma_n <= 0, a
+# shear speed with I > 0.1, a consolidation that cannot settle in the time allowed, a specimen
+# from another box, a geogrid that does not fit) fails
 # naming the entry and leaves nothing that looks finished.
 #   direct_shear_runs.sh INTERLOCK_EXECUTABLE REPOSITORY_ROOT
 set -u
@@ -55,7 +56,14 @@ check "no FAILED.txt after success" test ! -e "$out/FAILED.txt"
 check "both specimens prepared within 0.005 of porosity 0.235" awk \
   '$1 == "porosity" { n++; if ($2 > 0.235 + 1e-4 || $2 < 0.230) bad = 1 } END { exit bad || n != 2 }' \
   "$out/specimen_unreinforced/summary.txt" "$out/specimen_TG1/summary.txt"
-# summary.csv columns: 1 test, 4 peak, 6 residual, 7 max dilation, 13 tau upper/lower mismatch.
+# summary.csv columns: 1 test, 4 peak, 6 residual, 7 max dilation, 12 servo error (the largest
+# record's), 13 tau upper/lower mismatch.
+# The servo holds sigma_n within 2 % while shearing: every record (0.5 mm of shear, its mean
+# over every step, the load cell's reading) after 0.5 % strain. Before the servo left the
+# dashpots out of its gain (2026-12-24) the unreinforced test's records strayed by up to 9.7 %;
+# since, 0.4 %.
+check "servo holds sigma_n within 2 % in every record after 0.5 % strain" awk -F, \
+  'NR > 1 { if ($12 >= 0.02) bad = 1; n++ } END { exit bad || n != 2 }' "$out/summary.csv"
 check "tau from the upper and lower halves agree within 5 %" awk -F, \
   'NR > 1 { if ($13 >= 0.05) bad = 1; n++ } END { exit bad || n != 2 }' "$out/summary.csv"
 check "unreinforced: a peak (10 % above the residual) and dilation" awk -F, \
@@ -114,6 +122,22 @@ bad() { # NAME EXPECTED-TEXT SED-EXPRESSION
   check "$1: message names '$2'" bash -c "tr -s ' \n' '  ' < '$work/$1.log' | grep -q '$2'"
   check "$1: no summary written" test ! -e "$work/$1/summary.csv"
 }
+# A servo that cannot hold sigma_n is reported, not hidden: proportional only (Servo integral
+# time 0) at a twentieth of the default gain it lags a specimen dilating at v by v / G (the
+# closed form, Servo.IntegralTermRemovesTheLagBehindAMovingSpecimen), ~1.9 kPa at 20 mm/s on
+# the quick platen, far above 2 % of 6.7 kPa. The run completes (the test is sheared, its
+# figures are against the measured platen stress) and warns, in the log, summary.txt and
+# summary.md. To 3 % strain, unreinforced, from the saved specimen.
+p=$(make_prm lagging "s|  set Shear speed           = 50|  set Shear speed           = 50\n  $specimen\n  set Servo gain = 0.025\n  set Servo integral time = 0\n  set Maximum shear strain = 0.03|")
+sed -i -e "s|^  set Configurations        = none, TG1|  set Configurations        = none|" \
+  -e "s|^  set Maximum shear strain  = 0.1||" "$p"
+"$exe" "$p" > "$work/lagging.log" 2>&1
+check "lagging servo: the run completes" test $? -eq 0
+check "lagging servo: the log warns that sigma_n strayed" grep -q "warning: a record's platen stress strayed" \
+  "$work/lagging.log"
+check "lagging servo: summary.txt warns and summary.md marks the servo error" bash -c \
+  "grep -q 'strayed' '$work/lagging/unreinforced_6.7kPa/summary.txt' && grep -q '% ⚠ |' '$work/lagging/summary.md'"
+
 bad sigma "Direct shear/Normal stresses" "s|  set Normal stresses       = 6.7|  set Normal stresses       = 0|"
 bad fast "Maximum inertial number" "s|  set Shear speed           = 50|  set Shear speed           = 5000\n  $specimen|"
 check "fast: FAILED.txt says why" grep -q "inertial number" "$work/fast/FAILED.txt"

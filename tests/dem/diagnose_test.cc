@@ -117,9 +117,10 @@ TEST(ModelDataLoop, FindsHiddenFrictionDecay)
 // Box-wall friction drawn in [0.2, 0.4] (the model's walls are smooth). On tau and dilation
 // alone its signature is that of rolling resistance in this box (docs/model_data.md); the base
 // stress ratio the data carry (what reaches the bottom past the walls) tells them apart, and
-// the loop names it. Its value is the weak point: measured 0.203 for 0.32 hidden with four data
-// specimens (0.199 with two; 0.09 for 0.16 with the range [0.1, 0.2]), 37-44 % low, beyond the
-// reported uncertainty. The cause is measured (docs/model_data.md, "Why the wall friction
+// the loop names it. Its value is the weak point: measured 0.217 for 0.32 hidden with four data
+// specimens (0.203 before the platen servo left its contacts' dashpots out, 2026-12-24; 0.199
+// with two; 0.09 for 0.16 with the range [0.1, 0.2]), 33-44 % low, beyond the reported
+// uncertainty. The cause is measured (docs/model_data.md, "Why the wall friction
 // comes out low"): the response to wall friction differs from specimen to specimen, the data's
 // four respond less than the loop's three, one of which (seed 3) jams. The tolerance here is
 // 50 %, and the issue's 20 % is not met for this mechanism.

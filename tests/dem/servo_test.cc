@@ -20,11 +20,12 @@ namespace
    * 250 spheres (r 2–3 mm, ρ 2000 kg/m³) settled under gravity in a 40 mm box; then the top
    * wall (index 5) is moved to just above the pack and servoed to @p target.
    */
-  std::unique_ptr<Simulation> pack(const double target, double &weight)
+  std::unique_ptr<Simulation> pack(const double target, double &weight, const double wall_restitution = 0.5)
   {
     const double k     = 1e5;
     // Frictionless walls: the base must then carry the platen's load and the weight.
-    auto model = ContactModel::linear(linear_spring(k, k / 2, 0.3, 0.5), linear_spring(k, k / 2, 0., 0.5));
+    auto model =
+      ContactModel::linear(linear_spring(k, k / 2, 0.3, 0.5), linear_spring(k, k / 2, 0., wall_restitution));
     SimulationSettings s = settings(4e-6, {0., 0., -9.81});
     s.local_damping      = 0.3;
     s.time_step_safety   = 0.3;
@@ -81,7 +82,8 @@ namespace
 // within 1 % of the target, its scatter within 2 %, and the base carries the target plus the
 // grains' weight per area within 2 % (frictionless walls take no share; with μ 0.3 on the
 // walls this pack's base gets 9 % less, the Janssen effect). The walls' dashpots (restitution
-// 0.5) answer the platen's speed at once: the servo gain accounts for them.
+// 0.5) answer the platen's speed at once; the servo leaves them out of its signal and gain and
+// stays stable.
 TEST(Servo, HoldsTheTargetNormalStress)
 {
   const double target = 1e4;
@@ -124,6 +126,67 @@ TEST(Servo, FollowsANewTarget)
   sample(*sim, 100, mean, lo, hi, base);
   std::printf("servo: new target 2e4 Pa, platen %.5g Pa\n", mean);
   EXPECT_LT(rel(mean, 2e4), 0.01);
+}
+
+// A dilating and contracting specimen, as in a direct shear test: the base of the loaded pack
+// moves up and down at v = V sin(ω t), V = 20 mm/s, period 20 ms (the quick shear tier's
+// dilation rates and their swings), with the walls' restitution 0.3 (the shear box's). The
+// platen must follow at the same speed; the PI servo (T_i = 2 ms, the shear box's default)
+// then errs by the closed form of its loop, G (ė + e / T_i) = dv/dt:
+//   |e| = (V / G) ω T_i / √(1 + (ω T_i)²),   G = α A / (N_c k Δt)
+// (N_c platen contacts, counted at the end). Every 1-ms mean of the platen stress (the total
+// force, dashpots included) is within 15 % of that amplitude and within 2 % of the target,
+// over three periods (measured 1.46 % against the closed form's 1.44 % with 27 contacts), and the
+// platen's travel follows the base's. A servo fed the total force, its gain divided by
+// Σ(k Δt + η) to stay stable (the servo until 2026-12-24), erred by 12 % here.
+TEST(Servo, FollowsADilatingSpecimenDespiteDampedContacts)
+{
+  const double target = 1e4, V = 0.02, P = 0.02;
+  double       weight;
+  auto         sim = pack(target, weight, 0.3);
+  WallServo    servo;
+  servo.wall          = 5;
+  servo.axis          = {0., 0., 1.};
+  servo.target_stress = target;
+  servo.max_speed     = 0.05;
+  servo.integral_time = 2e-3;
+  sim->set_servo(servo);
+  sim->run_steps(60000);
+
+  const double        dt      = sim->settings().time_step;
+  const std::uint64_t window  = static_cast<std::uint64_t>(std::llround(1e-3 / dt));
+  const std::uint64_t n_steps = static_cast<std::uint64_t>(std::llround(3. * P / dt));
+  const double        t0 = sim->time(), base0 = sim->walls()[4].vertex(0).z, platen0 = sim->walls()[5].vertex(0).z;
+  double              sum = 0., worst = 0., worst_gap = 0.;
+  std::uint64_t       in_window = 0;
+  sim->run_steps(n_steps + 1, [&](const std::uint64_t s) {
+    if (s > 0) // the forces of the last step
+    {
+      sum += sim->servo_stress(5);
+      if (++in_window == window)
+      {
+        worst     = std::max(worst, std::abs(sum / window - target) / target);
+        sum       = 0.;
+        in_window = 0;
+      }
+      // The platen's travel against the base's (its follow error), in base amplitudes.
+      const double base = sim->walls()[4].vertex(0).z - base0, platen = sim->walls()[5].vertex(0).z - platen0;
+      worst_gap = std::max(worst_gap, std::abs(platen - base) / (V * P / M_PI));
+    }
+    const double t = sim->time() - t0;
+    sim->walls()[4].velocity = {0., 0., V * std::sin(2. * M_PI * t / P)};
+  });
+  std::size_t n_c = 0;
+  for (const ContactRecord &c : sim->contacts())
+    n_c += c.is_wall && c.other == 5;
+  const double G = servo.gain_factor * sim->walls()[5].area() / (n_c * 1e5 * dt), w = 2. * M_PI / P;
+  const double closed = V / G * w * servo.integral_time / std::sqrt(1. + std::pow(w * servo.integral_time, 2)) / target;
+  std::printf("servo: base moving at 20 mm/s amplitude, %g ms period: worst 1-ms mean %.3g %% off the target "
+              "(closed form %.3g %% with %zu platen contacts), platen travel off the base's by %.3g of its range\n",
+              1e3 * P, 100. * worst, 100. * closed, n_c, worst_gap);
+  EXPECT_LT(std::abs(worst - closed), 0.15 * closed);
+  EXPECT_LT(worst, 0.02);
+  EXPECT_LT(worst_gap, 0.1);
 }
 
 TEST(Servo, BadSettingsAreRejected)
