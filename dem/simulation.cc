@@ -477,7 +477,8 @@ namespace interlock::dem
           else
           {
             // Hertz: the tangent stiffness at the spring force, k = (6 F E*² R)^(1/3)
-            // (from F = (4/3) E* √R δ^(3/2), k = 2 E* √(R δ)).
+            // (from F = (4/3) E* √R δ^(3/2), k = 2 E* √(R δ)); |F| with its tangential part is
+            // at most √(1 + μ²) too high, k by its cube root, which only lowers the gain.
             const HertzMindlin &law = contacts_.hertz_wall[spheres_.material[i]];
             response[wall_index_[k]] +=
               std::cbrt(6. * norm(spring) * law.effective_young * law.effective_young * spheres_.radius[i]) * dt;

@@ -92,7 +92,8 @@ namespace interlock::dem
    * change of the wall's speed at once, so a servo fed the total force must scale its gain by
    * Σ k_n Δt / Σ (k_n Δt + η_c) to stay stable (one tenth at restitution 0.3), and then lags a
    * specimen whose dilation rate changes. Their force averages out over time (η times the rate of
-   * change of an overlap); servo_stress() reports the total, the load cell's reading. With no
+   * change of an overlap); servo_stress() reports the total, the load cell's reading (with the
+   * reactions of spheres clamped to the wall, attach_to_wall(), which the signal leaves out). With no
    * contact the wall approaches at max_speed. Servos are settings, not part of a saved state: set
    * them again after load_state().
    *

@@ -59,9 +59,9 @@ check "both specimens prepared within 0.005 of porosity 0.235" awk \
 # summary.csv columns: 1 test, 4 peak, 6 residual, 7 max dilation, 12 servo error (the largest
 # record's), 13 tau upper/lower mismatch.
 # The servo holds sigma_n within 2 % while shearing: every record (0.5 mm of shear, its mean
-# over every step, the load cell's reading) after 0.5 % strain. Before the servo left the
-# dashpots out of its gain (2026-12-24) the unreinforced test's records strayed by up to 9.7 %;
-# since, 0.4 %.
+# over every step, the load cell's reading) after 0.5 % strain. Measured 2026-12-24: 0.63 %
+# (unreinforced) and 0.72 % (TG1). Before the servo left the dashpots out of its gain (that
+# day) an unreinforced quick-tier specimen's records strayed by up to 9.7 %.
 check "servo holds sigma_n within 2 % in every record after 0.5 % strain" awk -F, \
   'NR > 1 { if ($12 >= 0.02) bad = 1; n++ } END { exit bad || n != 2 }' "$out/summary.csv"
 check "tau from the upper and lower halves agree within 5 %" awk -F, \
@@ -132,11 +132,13 @@ p=$(make_prm lagging "s|  set Shear speed           = 50|  set Shear speed      
 sed -i -e "s|^  set Configurations        = none, TG1|  set Configurations        = none|" \
   -e "s|^  set Maximum shear strain  = 0.1||" "$p"
 "$exe" "$p" > "$work/lagging.log" 2>&1
-check "lagging servo: the run completes" test $? -eq 0
+rc=$?
+check "lagging servo: the run completes" test $rc -eq 0
+[[ $rc -eq 0 ]] || tail -20 "$work/lagging.log"
 check "lagging servo: the log warns that sigma_n strayed" grep -q "warning: a record's platen stress strayed" \
   "$work/lagging.log"
 check "lagging servo: summary.txt warns and summary.md marks the servo error" bash -c \
-  "grep -q 'strayed' '$work/lagging/unreinforced_6.7kPa/summary.txt' && grep -q '% ⚠ |' '$work/lagging/summary.md'"
+  "grep -q 'strayed' '$work/lagging/unreinforced_6.7kPa/summary.txt' && grep -q '% ⚠ | [0-9.]* % | [0-9.]* %' '$work/lagging/summary.md'"
 
 bad sigma "Direct shear/Normal stresses" "s|  set Normal stresses       = 6.7|  set Normal stresses       = 0|"
 bad fast "Maximum inertial number" "s|  set Shear speed           = 50|  set Shear speed           = 5000\n  $specimen|"
