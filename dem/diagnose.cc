@@ -455,8 +455,11 @@ namespace interlock::dem
       d.measured.base   = mean_of(&GridCurve::base, "base stress");
       std::vector<double> f(ShearFeatures::names().size(), 0.);
       for (const ShearFeatures &rf : d.replicate_features)
+      {
+        const std::vector<double> v = rf.values();
         for (std::size_t k = 0; k < f.size(); ++k)
-          f[k] += rf.values()[k] / n;
+          f[k] += v[k] / n;
+      }
       for (std::size_t k = 0; k < f.size(); ++k)
       {
         d.measured_features.set(ShearFeatures::names()[k], f[k]);

@@ -634,7 +634,8 @@ namespace interlock::dem
           << "  weight of the upper grains adds " << fmt(1e-3 * r.upper_weight_stress) << " kPa on the shear plane ("
           << fmt(100. * r.upper_weight_stress / r.test.normal_stress) << " % of sigma_n)\n"
           << "  checks: servo sigma_n error max " << fmt(100. * r.servo_error) << " % (mean "
-          << fmt(100. * r.servo_mean_error) << " %) after 0.5 % strain (2 % allowed); tau upper vs lower "
+          << fmt(100. * r.servo_mean_error) << " %) after 0.5 % strain (" << fmt(100. * servo_error_limit)
+          << " % allowed); tau upper vs lower "
           << fmt(100. * r.tau_mismatch) << " %; contact vs boundary stress " << fmt(100. * r.stress_check)
           << " % (5 % allowed); energy balance " << fmt(100. * r.energy_error) << " % of the wall work\n";
       if (r.n_geogrid_bonds > 0 && !r.series.empty())
@@ -643,7 +644,8 @@ namespace interlock::dem
             << " more with the parallel bond broken and the contact bond holding (they carry no moment)\n";
       if (r.servo_error > servo_error_limit)
         out << "  warning: a record's platen stress strayed " << fmt(100. * r.servo_error)
-            << " % from sigma_n (2 % allowed): the test was not sheared at constant normal stress (tau/sigma_n uses "
+            << " % from sigma_n (" << fmt(100. * servo_error_limit)
+            << " % allowed): the test was not sheared at constant normal stress (tau/sigma_n uses "
                "the measured platen stress; read sigma_n_platen_kPa in series.csv). Lower Direct shear/Shear speed, "
                "or check Direct shear/Servo gain and Servo integral time (0 leaves the proportional servo's lag)\n";
       if (r.stress_check > stress_check_limit)
