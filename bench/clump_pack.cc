@@ -235,7 +235,15 @@ int main(int argc, char **argv)
           std::chrono::duration<double>(std::chrono::steady_clock::now() - rebuild_start).count();
         const auto          start    = std::chrono::steady_clock::now();
         const std::uint64_t before   = sim->n_neighbor_rebuilds();
+        const StageTimes    stages_before = sim->stage_times();
         sim->run_steps(timed);
+        const StageTimes &stages_after = sim->stage_times();
+        // Shares of the window's run_steps() time. The clump stage's share bounds the clumps' own
+        // cost from above: the same spheres with the same pairs and contacts, free, would skip
+        // that stage and add only their own kick and drift (which members skip in pass 2).
+        const double window = stages_after.total - stages_before.total;
+        auto share = [&](const double end, const double begin) { return (end - begin) / window; };
+        const double clump_share = share(stages_after.clumps, stages_before.clumps);
         const std::uint64_t rebuilds = sim->n_neighbor_rebuilds() - before;
         const double seconds   = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const double n_spheres = static_cast<double>(sim->spheres().size());
@@ -250,7 +258,13 @@ int main(int argc, char **argv)
                   << rebuild_seconds
                   << " bytes_per_sphere "
                   << sim->memory_consumption() / n_spheres << " agitation_10g " << after_10g
-                  << " agitation_timed " << agitation(*sim, body_mass, bodies) << std::endl;
+                  << " agitation_timed " << agitation(*sim, body_mass, bodies)
+                  << " share_pairs " << share(stages_after.pairs, stages_before.pairs)
+                  << " share_spheres " << share(stages_after.spheres, stages_before.spheres)
+                  << " share_clumps " << clump_share
+                  << " share_rebuilds " << share(stages_after.rebuilds, stages_before.rebuilds)
+                  << " share_other " << share(stages_after.other(), stages_before.other())
+                  << " overhead_same_contacts " << 1. / (1. - clump_share) << std::endl;
       }
   }
   catch (const std::exception &e)

@@ -653,7 +653,16 @@ namespace interlock::dem
             << " % more or less vertical stress than the platen and base (5 % allowed): the peak is not the "
                "specimen's response; most likely a grain jammed between a wall of the box and the clamped geogrid "
                "or the other half (open particles.pvd and contacts.pvd, and read series.csv around the peak)\n";
-      out << "  wall time " << fmt(r.wall_seconds) << " s\n";
+      out << "  wall time " << fmt(r.wall_seconds) << " s";
+      if (const StageTimes &t = r.stages; t.total > 0.)
+      {
+        auto share = [&t](const double stage) { return fmt(100. * stage / t.total, "%.0f") + " %"; };
+        out << "; of its time loop (" << fmt(t.total) << " s): sphere pairs " << share(t.pairs)
+            << ", per-sphere sums and integration " << share(t.spheres) << ", clumps " << share(t.clumps)
+            << ", bonds " << share(t.bonds) << ", neighbour rebuilds " << share(t.rebuilds) << ", other "
+            << share(t.other());
+      }
+      out << "\n";
       return out.str();
     }
   } // namespace
@@ -847,6 +856,7 @@ namespace interlock::dem
       progress.finish();
       evaluate(res, sp.record_interval, sp.max_shear_strain, g.height);
       res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      res.stages       = sim.stage_times();
 
       if (!directory.empty())
       {

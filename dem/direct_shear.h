@@ -117,6 +117,7 @@ namespace interlock::dem
     double time_step = 0., inertial_number = 0., d50 = 0., upper_weight_stress = 0.;
     double shear_speed = 0., gap = 0.; ///< as run (m/s, m): Gap = 0 resolves from the configured grids
     double wall_seconds = 0.;
+    StageTimes stages;                 ///< where the time loop spent it (consolidation and shear)
     double porosity = 0.;              ///< of the specimen under the platen as shearing starts (geogrid spheres count as solid, as in SpecimenReport)
     double peak_ratio = 0., strain_at_peak = 0., residual_ratio = 0.;
     double max_dilation = 0.;          ///< largest normal strain

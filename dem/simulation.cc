@@ -6,6 +6,7 @@
 #include <deal.II/base/exceptions.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cmath>
 #include <limits>
@@ -19,6 +20,12 @@ namespace interlock::dem
 
   namespace
   {
+    /** Seconds on a monotonic clock, for StageTimes. */
+    inline double seconds_now()
+    {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    }
+
     /**
      * PFC local damping of a sphere or a clump: each component of @p force and @p torque is
      * reduced by alpha |F_k| against the velocity (spin) component. Returns the energy it
@@ -113,6 +120,7 @@ namespace interlock::dem
       compute_forces(contacts_.hertz_sphere, contacts_.hertz_wall, Kick::none);
     is_set_up_      = true;
     initial_energy_ = energies().total();
+    stage_times_    = {};
   }
 
   void Simulation::set_time_step(const double time_step)
@@ -1094,6 +1102,13 @@ namespace interlock::dem
     std::uint8_t *in_contact = in_contact_.data();
 
     double friction = 0., viscous = 0., local = 0.;
+    double clock = seconds_now();
+    // The stage ending now: its time is added to @p stage, and the clock restarts.
+    auto lap = [&clock](double &stage) {
+      const double now = seconds_now();
+      stage += now - clock;
+      clock = now;
+    };
 
     // Pass 1, per owner sphere: the forces of its pairs (rows are contiguous), stored per pair.
     // No write conflicts, and no per-sphere sums: pass 2 reads each pair from both sides.
@@ -1141,10 +1156,12 @@ namespace interlock::dem
       }
     }
 
+    lap(stage_times_.pairs);
     if (bonds_.size() > 0)
     {
       bond_breaks_.resize(bonds_.size());
       compute_bond_loads(kick != Kick::none);
+      lap(stage_times_.bonds);
     }
     const double        *bond_load_col    = bonds_.load.data();
     const std::size_t    bond_load_stride = bonds_.load.stride();
@@ -1290,6 +1307,7 @@ namespace interlock::dem
         add_wall_totals(wall_offset_[begin], wall_offset_[end]);
       }
     }
+    lap(stage_times_.spheres);
     if (kick == Kick::and_next_drift)
       displacement_bound_ += std::sqrt(max_speed_sq) * dt;
 
@@ -1305,7 +1323,10 @@ namespace interlock::dem
     }
 
     if (clumps_.size() > 0)
+    {
       integrate_clumps(kick);
+      lap(stage_times_.clumps);
+    }
 
     for (const auto &[i, w] : attached_) // what the clamps hold
     {
@@ -1402,13 +1423,18 @@ namespace interlock::dem
       // Rebuild when a sphere may have used up half the skin: the running bound Σ max|v| Δt
       // costs nothing; only when it says so are the real displacements measured.
       const double half_skin = 0.5 * skin_ - wall_travel_since_rebuild_;
-      if (bonds_broke_) // broken pairs become contact candidates
-        rebuild_neighbor_lists();
-      else if (displacement_bound_ > half_skin)
+      if (bonds_broke_ || displacement_bound_ > half_skin)
       {
-        displacement_bound_ = max_displacement();
-        if (displacement_bound_ > half_skin)
+        const double start = seconds_now();
+        if (bonds_broke_) // broken pairs become contact candidates
           rebuild_neighbor_lists();
+        else
+        {
+          displacement_bound_ = max_displacement();
+          if (displacement_bound_ > half_skin)
+            rebuild_neighbor_lists();
+        }
+        stage_times_.rebuilds += seconds_now() - start;
       }
 
       compute_forces(sphere_laws, wall_laws, s + 1 < n_steps ? Kick::and_next_drift : Kick::second_half);
@@ -1444,10 +1470,12 @@ namespace interlock::dem
   {
     AssertThrow(is_set_up_, ExcMessage("Simulation::setup() must be called before run_steps()."));
     const std::function<void(std::uint64_t)> *callback = before_step ? &before_step : nullptr;
+    const double start = seconds_now();
     if (contacts_.kind == ContactLawKind::linear)
       advance(contacts_.linear_sphere, contacts_.linear_wall, n_steps, callback);
     else
       advance(contacts_.hertz_sphere, contacts_.hertz_wall, n_steps, callback);
+    stage_times_.total += seconds_now() - start;
   }
 
   template <typename Law>

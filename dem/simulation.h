@@ -83,6 +83,24 @@ namespace interlock::dem
   };
 
   /**
+   * Wall-clock time spent in run_steps() since setup() (s), by stage of the time loop. Each
+   * stage is timed from the serial code around it, so a parallel stage includes its threads'
+   * wait for the slowest. `other` is the rest: wall motion and servos, the first half kick,
+   * the rebuild test, the caller's per-step callback.
+   */
+  struct StageTimes
+  {
+    double rebuilds = 0.; ///< neighbour-list rebuilds (binning, locality sort, pairs, history)
+    double pairs    = 0.; ///< pass 1: the force of every sphere–sphere candidate pair
+    double bonds    = 0.; ///< the bonds' loads
+    double spheres  = 0.; ///< pass 2: per sphere, its pair, bond and wall forces, the kicks and drift
+    double clumps   = 0.; ///< the rigid bodies: members' forces reduced, kick, rotation, members placed
+    double total    = 0.; ///< all of run_steps()
+
+    double other() const { return total - rebuilds - pairs - bonds - spheres - clumps; }
+  };
+
+  /**
    * A PFC-style servo holding a wall at a normal stress (literature.md, "PFC-style servo"): each
    * step the wall moves along @p axis (unit, pointing away from the grains) at
    *   v = G (σ_elastic − σ_target),   G = α A / Σ_c k_n Δt,
@@ -234,6 +252,8 @@ namespace interlock::dem
     double        time() const { return time_; }
     std::uint64_t step_number() const { return step_; }
     std::uint64_t n_neighbor_rebuilds() const { return n_rebuilds_; }
+    /** Where run_steps() has spent its time since setup() (see StageTimes). */
+    const StageTimes &stage_times() const { return stage_times_; }
     /** The Verlet skin of the current neighbour lists (m): settings().skin, or less when
      * adaptive. */
     double skin() const { return skin_; }
@@ -405,6 +425,7 @@ namespace interlock::dem
     /// read and cleared in pass 2, which then skips the sphere's pair rows when 0)
     std::vector<std::uint8_t>  in_contact_;
     std::vector<ContactMemory> pair_memory_;
+    StageTimes                 stage_times_;
     // The same pairs seen from the partner: pairs in which sphere j is the second.
     std::vector<std::uint32_t> partner_offset_, partner_pair_;
     // Sphere–wall candidates, rows by sphere.

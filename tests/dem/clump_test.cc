@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <random>
 
@@ -468,6 +469,56 @@ TEST(Clump, HeapThreadIndependentAndBalanced)
   EXPECT_TRUE(identical);
   EXPECT_GT(released, 0.);
   EXPECT_LT(std::abs(err1), 0.01 * released);
+}
+
+// Simulation::stage_times() accounts for run_steps(): every stage non-negative, the stages
+// within the total, the total the caller's own clock around the call (to 10 %), the clump
+// stage non-zero only with clumps, the rebuild stage only when lists were rebuilt, and zero
+// again after setup().
+TEST(Clump, StageTimesAccountForTheRun)
+{
+  auto check = [](Simulation &sim, const bool with_clumps) {
+    const auto start = std::chrono::steady_clock::now();
+    sim.run_steps(3000);
+    const double outer = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const StageTimes &t = sim.stage_times();
+    std::printf("stage times (%s): total %.4f s (caller %.4f): rebuilds %.4f, pairs %.4f, bonds %.4f, spheres "
+                "%.4f, clumps %.4f, other %.4f; %llu rebuilds\n",
+                with_clumps ? "clumps" : "spheres", t.total, outer, t.rebuilds, t.pairs, t.bonds, t.spheres, t.clumps,
+                t.other(), static_cast<unsigned long long>(sim.n_neighbor_rebuilds()));
+    for (const double stage : {t.rebuilds, t.pairs, t.bonds, t.spheres, t.clumps})
+      EXPECT_GE(stage, 0.);
+    EXPECT_GE(t.other(), -1e-9);
+    EXPECT_LE(t.total, outer);
+    EXPECT_GT(t.total, 0.9 * outer);
+    EXPECT_GT(t.pairs, 0.);
+    EXPECT_GT(t.spheres, 0.);
+    EXPECT_EQ(t.bonds, 0.);
+    EXPECT_EQ(t.clumps > 0., with_clumps);
+    EXPECT_GT(sim.n_neighbor_rebuilds(), 1u); // one in setup(), more while falling
+    EXPECT_GT(t.rebuilds, 0.);
+  };
+  auto model = ContactModel::linear(linear_spring(1e5, 5e4, 0.5, 0.5), linear_spring(1e5, 5e4, 0.5, 0.5));
+  for (const bool with_clumps : {true, false})
+  {
+    Simulation sim(model, settings(5e-6, {0., 0., -9.81}));
+    for (const Wall &w : box_walls({-0.045, -0.045, 0.}, {0.045, 0.045, 0.3}))
+      sim.walls().push_back(w);
+    const auto    shape = sim.add_clump_body(make_clump_body(asymmetric()));
+    std::uint64_t id    = 0;
+    for (int k = 0; k < 27; ++k)
+    {
+      const Vec3 x{0.028 * (k % 3 - 1), 0.028 * ((k / 3) % 3 - 1), 0.025 + 0.028 * (k / 9)};
+      if (with_clumps)
+        sim.add_clump(shape, 2100., x, Quaternion{}, id, {0., 0., -1.});
+      else
+        sim.spheres().add(id, x, 0.01, 2100., {0., 0., -1.});
+      id += 3;
+    }
+    sim.setup();
+    EXPECT_EQ(sim.stage_times().total, 0.);
+    check(sim, with_clumps);
+  }
 }
 
 // Errors a user can cause: a template without members, a non-positive density.
