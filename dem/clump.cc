@@ -200,7 +200,7 @@ namespace interlock::dem
   ClumpBody::TorqueCompliance ClumpBody::torque_compliance(const Vec3 &moments) const
   {
     // Axes by compliance, most compliant (least inertia) first.
-    std::array<int, 3> axis = {0, 1, 2};
+    std::array<int, 3> axis = {{0, 1, 2}};
     std::sort(axis.begin(), axis.end(), [&](const int a, const int b) { return moments[a] < moments[b]; });
     // |q|² <= (|p| + s)², q_a² <= (d_a(p) + s)²: s = 0 for a normal force (through p), s = r for
     // a tangential one (anywhere on the surface).
