@@ -86,11 +86,12 @@ namespace interlock::dem
    * Wall-clock time spent in run_steps() since setup() (s), by stage of the time loop. Each
    * stage is timed from the serial code around it, so a parallel stage includes its threads'
    * wait for the slowest. `other` is the rest: wall motion and servos, the first half kick,
-   * the rebuild test, the caller's per-step callback.
+   * the caller's per-step callback.
    */
   struct StageTimes
   {
-    double rebuilds = 0.; ///< neighbour-list rebuilds (binning, locality sort, pairs, history)
+    double rebuilds = 0.; ///< neighbour-list rebuilds (binning, locality sort, pairs, history) and the
+                          ///< measured-displacement checks that decide on them
     double pairs    = 0.; ///< pass 1: the force of every sphere–sphere candidate pair
     double bonds    = 0.; ///< the bonds' loads
     double spheres  = 0.; ///< pass 2: per sphere, its pair, bond and wall forces, the kicks and drift

@@ -473,8 +473,8 @@ TEST(Clump, HeapThreadIndependentAndBalanced)
 
 // Simulation::stage_times() accounts for run_steps(): every stage non-negative, the stages
 // within the total, the total the caller's own clock around the call (to 10 %), the clump
-// stage non-zero only with clumps, the rebuild stage only when lists were rebuilt, and zero
-// again after setup().
+// stage non-zero only with clumps, the rebuild stage non-zero when lists were rebuilt, and
+// zero again after setup().
 TEST(Clump, StageTimesAccountForTheRun)
 {
   auto check = [](Simulation &sim, const bool with_clumps) {
