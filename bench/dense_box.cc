@@ -51,6 +51,7 @@ int main(int argc, char **argv)
     auto sim = interlock::dem::build_granular_box(parameters, std::filesystem::path(argv[1]).parent_path());
     sim->setup();
     sim->run_steps(settle);
+    const interlock::dem::StageTimes before = sim->stage_times();
     const auto start = std::chrono::steady_clock::now();
     // Under `valgrind --tool=callgrind --instr-atstart=no` only the timed steps are counted
     // (instruction counts are repeatable where wall time on this machine is not).
@@ -59,6 +60,10 @@ int main(int argc, char **argv)
     CALLGRIND_STOP_INSTRUMENTATION;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double n = static_cast<double>(sim->spheres().size());
+    // The timed steps' wall time by stage of the time loop, in ns per particle-step: which stage
+    // loses the speed-up from 1 to 2 threads.
+    const interlock::dem::StageTimes &after = sim->stage_times();
+    auto ns = [&](const double end, const double begin) { return 1e9 * (end - begin) / (n * timed); };
 
     // Memory: resident set after the run (Linux), and what the arrays hold.
     long rss_kb = 0;
@@ -73,7 +78,10 @@ int main(int argc, char **argv)
               << " contacts " << sim->contacts().size()
               << " bytes_per_sphere_arrays " << sim->memory_consumption() / n
               << " bytes_per_sphere_rss " << 1024. * rss_kb / n
-              << " kinetic_J " << sim->energies().kinetic() << '\n';
+              << " kinetic_J " << sim->energies().kinetic()
+              << " ns_pairs " << ns(after.pairs, before.pairs) << " ns_spheres " << ns(after.spheres, before.spheres)
+              << " ns_rebuilds " << ns(after.rebuilds, before.rebuilds)
+              << " ns_other " << ns(after.other(), before.other()) << '\n';
   }
   catch (const std::exception &e)
   {

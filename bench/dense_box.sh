@@ -33,7 +33,7 @@ run_interlock() { # threads, fixed|adaptive -> ns per particle-step; also rememb
   local out
   out=$(cd "$work" && OMP_NUM_THREADS=$1 OMP_PROC_BIND=true "$build/bench/dense_box_bench" \
         "$root/bench/dense_box.prm" 20000 $timed_steps "$2")
-  echo "$out" >> "$work/interlock.log"
+  echo "skin $2 $out" >> "$work/interlock.log"
   echo "$out" | sed -n 's/.*ns_per_particle_step \([0-9.e+-]*\).*/\1/p'
 }
 
@@ -79,6 +79,17 @@ echo "  speed-up 1 -> 2 threads: ${speedup}x"
 printf '  adaptive skin, 1 thread  %8.2f ns per particle-step   (runs: %s)\n' "$ns1a" "${one_a[*]}"
 printf '  adaptive skin, 2 threads %8.2f ns per particle-step   (runs: %s)\n' "$ns2a" "${two_a[*]}"
 echo "  memory: ${mem} bytes per sphere in sphere and contact arrays; ${rss} bytes per sphere resident (process total / spheres)"
+stage() { # skin, threads, ns of the run, field -> that field of that run's line
+  awk -v skin="$1" -v t="$2" -v ns="$3" -v f="$4" '$2 == skin && $6 == t {
+      for (k = 1; k < NF; ++k) { if ($k == "ns_per_particle_step") v = $(k + 1); if ($k == f) x = $(k + 1) }
+      if (v == ns) { print x; exit } }' "$work/interlock.log"
+}
+# Where the speed-up is lost: the best runs' time by stage of the time loop.
+echo "  by stage (fixed skin), ns per particle-step 1 thread / 2 threads = speed-up:"
+for f in ns_pairs ns_spheres ns_rebuilds ns_other; do
+  a=$(stage fixed 1 "$ns1" $f); b=$(stage fixed 2 "$ns2" $f)
+  awk -v n="${f#ns_}" -v a="$a" -v b="$b" 'BEGIN{printf "    %-9s %7.2f / %6.2f = %.2fx\n", n, a, b, (b > 0 ? a / b : 0)}'
+done
 if ((have_liggghts)); then
   nsl=$(best "${lig[@]}")
   ratio=$(awk -v l="$nsl" -v a="$ns1" 'BEGIN{printf "%.2f", l/a}')
