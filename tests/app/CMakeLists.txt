@@ -9,3 +9,4 @@ set_tests_properties(app.geogrid_tensile PROPERTIES ENVIRONMENT "OMP_NUM_THREADS
 add_test(NAME app.direct_shear COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/direct_shear_runs.sh $<TARGET_FILE:interlock> ${PROJECT_SOURCE_DIR})
 set_tests_properties(app.direct_shear PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 1800)
 add_test(NAME app.diagnose_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/diagnose_bad_input.sh $<TARGET_FILE:interlock> ${PROJECT_SOURCE_DIR})
+add_test(NAME app.ensemble COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ensemble_runs.sh ${PROJECT_SOURCE_DIR})
