@@ -16,6 +16,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -26,6 +27,9 @@ namespace
 {
   const char *usage = "Usage: interlock FILE.prm           run the scenario in FILE.prm\n"
                       "       interlock --check FILE.prm   validate FILE.prm without running\n"
+                      "       interlock [--check] FILE.prm --set SUBSECTION/ENTRY=VALUE ...\n"
+                      "                                    the same with entries of FILE.prm overridden,\n"
+                      "                                    e.g. --set 'Specimen/Seed=2'\n"
                       "       interlock diagnose DATA_SET MODEL.prm [--output DIR]\n"
                       "                                    the model-data loop: compare the direct shear model\n"
                       "                                    with measured data, name the missing mechanism\n"
@@ -79,6 +83,52 @@ namespace
                                "\n(`interlock --print-parameters` lists every valid entry.)");
     }
   }
+  /**
+   * The `--set SUBSECTION/ENTRY=VALUE` overrides, applied after the file in the order given. Each
+   * is parsed as the .prm lines it stands for, so an unknown entry or a value off its pattern is
+   * refused as it would be in the file; used_parameters.prm records the overridden values.
+   */
+  void apply_overrides(dealii::ParameterHandler &prm, const std::vector<std::string> &overrides)
+  {
+    auto trim = [](const std::string &t) {
+      const std::size_t b = t.find_first_not_of(" \t"), e = t.find_last_not_of(" \t");
+      return b == std::string::npos ? std::string() : t.substr(b, e - b + 1);
+    };
+    for (const std::string &o : overrides)
+    {
+      const std::size_t eq = o.find('=');
+      std::vector<std::string> path;
+      if (eq != std::string::npos)
+        for (std::size_t b = 0;;)
+        {
+          const std::size_t slash = o.find('/', b);
+          path.push_back(trim(o.substr(b, std::min(slash, eq) - b)));
+          if (slash >= eq)
+            break;
+          b = slash + 1;
+        }
+      const bool well_formed = eq != std::string::npos && o.find('\n') == std::string::npos &&
+                               std::none_of(path.begin(), path.end(), [](const std::string &p) { return p.empty(); });
+      if (!well_formed)
+        throw std::runtime_error("--set '" + o + "': give SUBSECTION/ENTRY=VALUE on one line, e.g. --set "
+                                 "'Specimen/Seed=2' (top-level entries without a subsection: --set 'Scenario=...').");
+      std::string text;
+      for (std::size_t k = 0; k + 1 < path.size(); ++k)
+        text += "subsection " + path[k] + "\n";
+      text += "set " + path.back() + " = " + trim(o.substr(eq + 1)) + "\n";
+      for (std::size_t k = 0; k + 1 < path.size(); ++k)
+        text += "end\n";
+      try
+      {
+        prm.parse_input_from_string(text, "", /*skip_undefined=*/false);
+      }
+      catch (const std::exception &e)
+      {
+        throw std::runtime_error("--set '" + o + "': " + interlock::dem::user_message(e) +
+                                 "\n(`interlock --print-parameters` lists every valid entry.)");
+      }
+    }
+  }
 } // namespace
 
 int main(int argc, char **argv)
@@ -113,13 +163,25 @@ int main(int argc, char **argv)
       return run_diagnose(prm, std::vector<std::string>(argv + 2, argv + argc));
 
     const bool        check_only = (first == "--check");
-    const std::string file       = check_only ? (argc > 2 ? argv[2] : "") : first;
+    const int         file_arg   = check_only ? 2 : 1;
+    const std::string file       = argc > file_arg ? argv[file_arg] : "";
     if (file.empty() || file[0] == '-')
     {
       std::cerr << "interlock: unknown option or missing file '" << file << "'.\n" << usage;
       return 2;
     }
+    std::vector<std::string> overrides;
+    for (int a = file_arg + 1; a < argc; ++a)
+      if (std::string(argv[a]) == "--set" && a + 1 < argc)
+        overrides.emplace_back(argv[++a]);
+      else
+      {
+        std::cerr << "interlock: unexpected argument '" << argv[a] << "' after the input file (only --set "
+                  << "SUBSECTION/ENTRY=VALUE may follow it).\n" << usage;
+        return 2;
+      }
     parse(prm, file);
+    apply_overrides(prm, overrides);
     if (prm.get("Scenario") == "track foundation")
     {
       interlock::fem::TrackFoundationParameters parameters;

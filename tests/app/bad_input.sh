@@ -48,4 +48,37 @@ else
   failed=$((failed + 1)); echo "FAIL missing_input: $(cat "$work/none.err")"
 fi
 
+# Command-line overrides (--set SUBSECTION/ENTRY=VALUE): refused as the same line in the file
+# would be, and a stray argument after the file is refused rather than ignored.
+set_case() { # NAME EXPECTED_MESSAGE ARGUMENTS-AFTER-THE-FILE...
+  local name=$1 expect=$2 dir=$work/$1
+  shift 2
+  mkdir -p "$dir"
+  sed -e "s|OUT|$dir/out|" "$here/base.prm" > "$dir/input.prm"
+  "$exe" "$dir/input.prm" "$@" > "$dir/stdout" 2> "$dir/stderr"
+  refused "$name" $? "$expect" "$dir/stderr" "$dir/out/summary.txt" "$dir/out/series.csv" "$dir/out/spheres.csv"
+}
+set_case set_unknown_entry "No entry with name <Time stepp>" --set "Simulation/Time stepp=2e-6"
+set_case set_unknown_subsection "no such subsection to be entered: Simulaton" --set "Simulaton/Time step=2e-6"
+set_case set_off_pattern "does not match the given pattern" --set "Simulation/Time step=fast"
+set_case set_without_value "give SUBSECTION/ENTRY=VALUE" --set "Simulation/Time step"
+set_case set_applied "exceeds Simulation/Time step safety" --set "Simulation/Time step=1e-4"
+set_case stray_argument "unexpected argument 'extra.prm'" extra.prm
+
+# An override that runs: the output directory and end time from the command line, recorded in
+# used_parameters.prm; the file's own Output directory stays empty.
+dir=$work/set_run
+mkdir -p "$dir"
+sed -e "s|OUT|$dir/from_file|" "$here/base.prm" > "$dir/input.prm"
+"$exe" "$dir/input.prm" --set "Simulation/Output directory=$dir/from_command_line" \
+  --set " Simulation / End time = 0.001 " > "$dir/stdout" 2> "$dir/stderr"
+check "set_run: exits 0" test $? -eq 0
+check "set_run: writes into the overriding Output directory, not the file's" \
+  bash -c "test -s '$dir/from_command_line/series.csv' && test ! -e '$dir/from_file'"
+check "set_run: used_parameters.prm records both overrides" bash -c "
+  grep -Eq 'set End time +=  *0\.001( |\$)' '$dir/from_command_line/used_parameters.prm' &&
+  grep -Eq 'set Output directory +=  *$dir/from_command_line( |\$)' '$dir/from_command_line/used_parameters.prm'"
+check "set_run: the series ends at the overriding end time, 0.001 s" \
+  awk -F, '!/^#/ && NR > 1 { t = $1 } END { exit !(t > 0.00099 && t < 0.00101) }' "$dir/from_command_line/series.csv"
+
 finish "app.bad_input"
