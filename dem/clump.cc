@@ -225,6 +225,17 @@ namespace interlock::dem
     return c;
   }
 
+  double ClumpBody::critical_step(const double mass, const Vec3 &moments, const double kn, const double kt,
+                                  bool *rotational) const
+  {
+    const TorqueCompliance q    = torque_compliance(moments);
+    const double           dt_n = std::sqrt(mass / std::max(kn, kt));
+    const double           dt_r = std::sqrt(1. / std::max(kn * q.normal, kt * q.tangential));
+    if (rotational)
+      *rotational = dt_r < dt_n;
+    return std::min(dt_n, dt_r);
+  }
+
   double ClumpBody::equivalent_diameter() const { return std::cbrt(6. * solid_volume / M_PI); }
 
   ClumpBody scaled(const ClumpBody &shape, const double factor)

@@ -77,6 +77,13 @@ namespace interlock::dem
       double normal = 0., tangential = 0.;
     };
     TorqueCompliance torque_compliance(const Vec3 &moments) const;
+    /**
+     * The critical time step of this body of @p mass (kg) and principal moments @p moments
+     * (kg m²) against contacts of stiffness @p kn (normal) and @p kt (tangential), N/m: the
+     * smaller of translation √(M / max(k_n, k_t)) and rotation √(1 / max(k_n q_n, k_t q_t)),
+     * q from torque_compliance(). @p rotational, if given, says whether rotation set it.
+     */
+    double critical_step(double mass, const Vec3 &moments, double kn, double kt, bool *rotational = nullptr) const;
     /** Diameter of the sphere of the solid volume (m). */
     double equivalent_diameter() const;
   };

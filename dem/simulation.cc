@@ -253,11 +253,9 @@ namespace interlock::dem
       const ClumpBody &shape = shapes_[clumps_.shape[c]];
       if (kn > 0. || kt > 0.)
       {
-        const auto   q    = shape.torque_compliance(clumps_.principal_inertia[c]);
-        const double dt_n = std::sqrt(clumps_.mass[c] / std::max(kn, kt));
-        const double dt_r = std::sqrt(1. / std::max(kn * q.normal, kt * q.tangential));
-        dt   = std::min(dt_n, dt_r);
-        what = dt_n <= dt_r ? "sqrt(M/k)" : "sqrt(1/(k q.I^-1.q))";
+        bool rotational = false;
+        dt   = shape.critical_step(clumps_.mass[c], clumps_.principal_inertia[c], kn, kt, &rotational);
+        what = rotational ? "sqrt(1/(k q.I^-1.q))" : "sqrt(M/k)";
       }
       else if (contacts_.kind == ContactLawKind::hertz_mindlin)
       {

@@ -41,6 +41,40 @@ namespace interlock::dem
                   ExcMessage(entry + " = '" + t + "' is invalid: give a number >= 0, or leave it empty."));
       return dealii::Utilities::string_to_double(t);
     }
+
+    /** The throughput the specimen estimate's wall time assumes: about what the clump pack of
+     *  bench/clump_pack.sh measured on one core (45–91 ns per sphere-step; README, "Speed"). */
+    constexpr double reference_ns_per_sphere_step = 50.;
+
+    /**
+     * The estimate's critical step from the clumps themselves, as Simulation::setup() will find
+     * it: each template scaled to the smallest grain, against the stiffest linear contact (with
+     * a sphere or a wall). The grading alone gives √(m/k_n) of an equal sphere, which knows
+     * nothing of the clump's rotation; for the paper tier's 20-sphere clumps rotation sets a
+     * step six times shorter. Nothing changes for other contact laws.
+     */
+    void clump_critical_step(SpecimenEstimate &e, const std::vector<ClumpBody> &shapes, const double density,
+                             const ContactParameters &contact)
+    {
+      const double kn = std::max(contact.sphere.normal_stiffness, contact.wall.normal_stiffness);
+      const double kt = std::max(contact.sphere.tangential_stiffness, contact.wall.tangential_stiffness);
+      if (!(density > 0.) || !(kn > 0. || kt > 0.) || !(e.smallest_grain > 0.))
+        return;
+      for (const ClumpBody &t : shapes)
+      {
+        const ClumpBody b    = scaled(t, e.smallest_grain / t.equivalent_diameter());
+        const double    mass = density * b.solid_volume;
+        bool            rotational = false;
+        const double    dt = b.critical_step(mass, (mass / b.volume) * b.principal_moments, kn, kt, &rotational);
+        if (e.critical_time_step > 0. && dt >= e.critical_time_step)
+          continue;
+        e.critical_time_step = dt;
+        e.critical_origin    = std::string(rotational ? "the rotation" : "the translation") +
+                            " of the smallest grain as a clump of '" + t.name + "'";
+      }
+      e.sphere_steps_per_second = e.n_spheres / e.critical_time_step;
+      e.wall_seconds_per_simulated_second = e.sphere_steps_per_second * e.ns_per_sphere_step * 1e-9;
+    }
   } // namespace
 
   void SpecimenInputParameters::declare(ParameterHandler &prm)
@@ -192,11 +226,27 @@ namespace interlock::dem
       const ScalpedGrading scalped = scalp(curve, scalping);
       const Vec3           size    = in.box.hi - in.box.lo;
       const double         n_est   = target > 0. ? target : in.estimated_porosity;
-      const SpecimenEstimate estimate =
+      SpecimenEstimate estimate =
         estimate_specimen(scalped.curve, size.x * size.y * size.z, n_est,
                           static_cast<unsigned int>(std::lround(spheres_per_grain)), in.density,
-                          prm.contact.sphere.normal_stiffness);
+                          prm.contact.sphere.normal_stiffness, reference_ns_per_sphere_step);
+      clump_critical_step(estimate, p.shapes, in.density, prm.contact);
       log << "specimen: " << scalped.report.description() << '\n' << estimate.summary() << '\n';
+      if (estimate.critical_time_step > 0.)
+      {
+        // Refused here rather than at setup, after every grain has been generated.
+        const double limit = prm.simulation.time_step_safety * estimate.critical_time_step;
+        AssertThrow(prm.simulation.time_step <= limit,
+                    ExcMessage("Simulation/Time step = " + fmt(prm.simulation.time_step) +
+                               " s exceeds Simulation/Time step safety (" + fmt(prm.simulation.time_step_safety) +
+                               ") x the critical step " + fmt(estimate.critical_time_step) + " s (" +
+                               estimate.critical_origin + "). Set Time step <= " + fmt(limit) + " s."));
+        log << "specimen: at Simulation/Time step = " << fmt(prm.simulation.time_step) << " s, "
+            << fmt(estimate.wall_seconds_per_simulated_second * estimate.critical_time_step /
+                     prm.simulation.time_step / 3600., "%.3g")
+            << " h of wall time per simulated second on one core (" << fmt(reference_ns_per_sphere_step)
+            << " ns per sphere-step)\n";
+      }
       AssertThrow(estimate.n_grains <= in.max_grains,
                   ExcMessage("The specimen would have " + fmt(estimate.n_grains) + " grains, more than "
                              "Specimen/Maximum grains = " + fmt(in.max_grains) + ". Raise Specimen/Scalping size "

@@ -240,17 +240,18 @@ namespace interlock::dem
 
   std::string SpecimenEstimate::summary() const
   {
-    char text[600];
+    char text[800];
     int  n = std::snprintf(text, sizeof text,
                           "specimen estimate: solid volume %.4g m3, %.4g grains (%.4g-%.4g mm), %.4g spheres", solid_volume,
                           n_grains, 1e3 * smallest_grain, 1e3 * largest_grain, n_spheres);
     if (critical_time_step > 0. && n > 0 && n < static_cast<int>(sizeof text))
       n += std::snprintf(text + n, sizeof text - n,
-                         "; lightest grain %.3g kg, critical step %.3g s, %.3g sphere-steps per simulated second",
-                         smallest_grain_mass, critical_time_step, sphere_steps_per_second);
+                         "; lightest grain %.3g kg, critical step %.3g s (%s), %.3g sphere-steps per simulated "
+                         "second at that step",
+                         smallest_grain_mass, critical_time_step, critical_origin.c_str(), sphere_steps_per_second);
     if (wall_seconds_per_simulated_second > 0. && n > 0 && n < static_cast<int>(sizeof text))
-      std::snprintf(text + n, sizeof text - n, " (%.3g s of wall time per simulated second)",
-                    wall_seconds_per_simulated_second);
+      std::snprintf(text + n, sizeof text - n, " (%.3g h of wall time per simulated second on one core at %.3g ns per "
+                    "sphere-step)", wall_seconds_per_simulated_second / 3600., ns_per_sphere_step);
     return text;
   }
 
@@ -273,6 +274,7 @@ namespace interlock::dem
     {
       e.critical_time_step      = std::sqrt(e.smallest_grain_mass / normal_stiffness);
       e.sphere_steps_per_second = e.n_spheres / e.critical_time_step;
+      e.ns_per_sphere_step = ns_per_sphere_step;
       if (ns_per_sphere_step > 0.)
         e.wall_seconds_per_simulated_second = e.sphere_steps_per_second * ns_per_sphere_step * 1e-9;
     }

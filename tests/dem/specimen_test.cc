@@ -3,11 +3,13 @@
 
 #include "test_helpers.h"
 
+#include <dem/format.h>
 #include <dem/specimen.h>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
@@ -356,6 +358,49 @@ TEST(Specimen, UnreachableTargetIsReported)
     const std::string what = e.what();
     EXPECT_NE(what.find("Specimen/Target porosity = 0.05 is unreachable"), std::string::npos) << what;
   }
+}
+
+// A generation region the grains' bounding spheres would fill beyond random placement's jamming
+// limit is refused before any grain is placed, naming the entry and the height that gives a 30 %
+// fill; at that height the same grains are generated (fill 30 % exactly: one layer, so the
+// region is the Generation height high) and the preparation finishes.
+TEST(Specimen, TooLowAGenerationRegionIsRefusedWithTheHeightThatFits)
+{
+  SpecimenParameters p = small_box(80);
+  p.generation_height  = 0.006;
+  SpecimenReport report;
+  double         suggested = 0.;
+  try
+  {
+    prepare_specimen(p, grain_contacts(), grain_settings(), report);
+    FAIL() << "80 grains were generated in a 6 mm high region";
+  }
+  catch (const std::exception &e)
+  {
+    // deal.II wraps the message: compare with its line breaks and indentation folded.
+    std::string what;
+    for (const char c : user_message(e))
+      if (!(std::isspace(static_cast<unsigned char>(c)) && !what.empty() && what.back() == ' '))
+        what += std::isspace(static_cast<unsigned char>(c)) ? ' ' : c;
+    const std::string key = "Set Specimen/Generation height to ";
+    EXPECT_NE(what.find("Specimen/Generation height = 0.006 m"), std::string::npos) << what;
+    EXPECT_NE(what.find("random placement jams"), std::string::npos) << what;
+    const std::size_t at = what.find(key);
+    ASSERT_NE(at, std::string::npos) << what;
+    suggested = std::stod(what.substr(at + key.size()));
+  }
+  EXPECT_GT(suggested, p.generation_height);
+  p.generation_height = suggested;
+  std::vector<std::string> lines;
+  prepare_specimen(p, grain_contacts(), grain_settings(), report, [&](const std::string &l) { lines.push_back(l); });
+  EXPECT_EQ(report.n_grains, 80u);
+  const auto generating = std::find_if(lines.begin(), lines.end(),
+                                       [](const std::string &l) { return l.find("generating 80 grains") != std::string::npos; });
+  ASSERT_NE(generating, lines.end());
+  // The suggestion is printed to three digits: the fill at that height within 1 %.
+  const std::size_t fill_at = generating->find("fill ");
+  ASSERT_NE(fill_at, std::string::npos) << *generating;
+  EXPECT_NEAR(std::stod(generating->substr(fill_at + 5)), 30., 0.3) << *generating;
 }
 
 // A target looser than the deposit: the platen cannot loosen it, so the preparation warns and
