@@ -15,6 +15,7 @@
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/utilities.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -124,7 +125,12 @@ namespace
       }
       catch (const std::exception &e)
       {
-        throw std::runtime_error("--set '" + o + "': " + interlock::dem::user_message(e) +
+        // Without deal.II's "Line <n> of file <input string>:", which points at no file.
+        std::string message = interlock::dem::user_message(e);
+        if (const std::size_t at = message.find("of file <input string"); at != std::string::npos)
+          if (const std::size_t end = message.find(':', at); end != std::string::npos)
+            message = dealii::Utilities::trim(message.substr(end + 1));
+        throw std::runtime_error("--set '" + o + "': " + message +
                                  "\n(`interlock --print-parameters` lists every valid entry.)");
       }
     }
@@ -174,6 +180,11 @@ int main(int argc, char **argv)
     for (int a = file_arg + 1; a < argc; ++a)
       if (std::string(argv[a]) == "--set" && a + 1 < argc)
         overrides.emplace_back(argv[++a]);
+      else if (std::string(argv[a]) == "--set")
+      {
+        std::cerr << "interlock: --set needs SUBSECTION/ENTRY=VALUE after it, e.g. --set 'Specimen/Seed=2'.\n";
+        return 2;
+      }
       else
       {
         std::cerr << "interlock: unexpected argument '" << argv[a] << "' after the input file (only --set "

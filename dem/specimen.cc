@@ -228,7 +228,8 @@ namespace interlock::dem
     // is drawn uniformly from the templates).
     double bound_volume_per_d3 = 0.;
     for (const ClumpBody &s : p.shapes)
-      bound_volume_per_d3 += 4. / 3. * M_PI * std::pow(s.bounding_radius() / s.equivalent_diameter(), 3) / p.shapes.size();
+      bound_volume_per_d3 +=
+        4. / 3. * M_PI * std::pow(s.bounding_radius() / s.equivalent_diameter(), 3) / p.shapes.size();
     const double d_max  = p.diameters[order.front()];
     const double margin = 2. * max_bound * d_max;
 
@@ -270,25 +271,26 @@ namespace interlock::dem
       mass += p.density * body.solid_volume;
     };
     // Generate grains of diameters @p grains in [lo, hi] without overlap with what `grid` holds.
-    // The region's height grows by @p share × the Generation height (the share of the grains'
-    // volume it holds). Random sequential addition of equal spheres cannot fill more than 38 %
-    // of a region (its jamming limit), and with a bounded number of attempts it stops earlier:
-    // the paper tier's lower layer (70 % of its mass in one size class) at a Generation height of
-    // 0.6 m jammed after 21,624 of 48,652 grains, at 36 %; the default tier fills 29 %. A region
-    // the grains' bounding spheres would fill beyond jam_fill is refused before any grain is
-    // placed; both messages suggest the height that gives good_fill.
+    // A region's height is @p share × the Generation height (the share of the grains' volume it
+    // holds) plus @p fixed, or the box height where that is more. Random sequential addition of
+    // equal spheres cannot fill more than 38 % of a region (its jamming limit, φ ≈ 0.383:
+    // Torquato, Uche & Stillinger 2006, Phys. Rev. E 74, 061308), and with a bounded number of
+    // attempts it stops earlier: the paper tier's lower layer (70 % of its mass in one size
+    // class) at a Generation height of 0.6 m jammed after 21,624 of 48,652 grains, at 36 %; the
+    // default tier fills 29 %. A region the grains' bounding spheres would fill beyond jam_fill
+    // is refused before any grain is placed; both messages suggest a height for good_fill.
     constexpr double jam_fill = 0.38, good_fill = 0.30;
     const auto generate = [&](Simulation &s, const std::vector<double> &grains, const Vec3 &lo, const Vec3 &hi,
-                              PlacementGrid &grid, const double share) {
+                              PlacementGrid &grid, const double share, const double fixed) {
       const double area   = (hi.x - lo.x) * (hi.y - lo.y);
       const double height = hi.z - lo.z;
       double bound_volume = 0.;
       for (const double d : grains)
         bound_volume += bound_volume_per_d3 * d * d * d;
       const double fill = bound_volume / (area * height);
-      // The Generation height at which the region would hold them at good_fill (and no less than asked).
-      const auto height_needed = [&](const double volume) {
-        return std::max(gen_height, gen_height + (volume / (good_fill * area) - height) / share);
+      // The Generation height whose region holds the grains at @p target fill (clamped or not).
+      const auto height_for = [&](const double target) {
+        return (bound_volume / (target * area) - fixed) / share;
       };
       if (progress)
         progress("specimen: generating " + std::to_string(grains.size()) + " grains in a region " +
@@ -300,7 +302,7 @@ namespace interlock::dem
                              fmt(100. * fill, "%.0f") + " % of their generation region (" + fmt(1e3 * height, "%.0f") +
                              " mm high), beyond the " + fmt(100. * jam_fill, "%.0f") +
                              " % at which random placement jams. Set Specimen/Generation height to " +
-                             fmt(height_needed(bound_volume), "%.3g") + " m (a fill of " +
+                             fmt(height_for(good_fill), "%.3g") + " m (a fill of " +
                              fmt(100. * good_fill, "%.0f") + " %)."));
       double placed_volume = 0.;
       for (std::size_t n = 0; n < grains.size(); ++n)
@@ -324,13 +326,19 @@ namespace interlock::dem
           placed_volume += 4. / 3. * M_PI * R * R * R;
           placed = true;
         }
-        AssertThrow(placed, ExcMessage("Specimen: grain " + std::to_string(n + 1) + " of " +
-                                       std::to_string(grains.size()) + " (d = " + fmt(1e3 * d) +
-                                       " mm) does not fit into the generation region without overlap: the " +
-                                       std::to_string(n) + " placed fill " +
-                                       fmt(100. * placed_volume / (area * height), "%.0f") +
-                                       " % of it with their bounding spheres. Raise Specimen/Generation height (to " +
-                                       fmt(height_needed(bound_volume), "%.3g") + " m) or place fewer grains."));
+        if (!placed)
+        {
+          // These grains jam at the fill reached: aim at 80 % of it, and at least 20 % more height.
+          const double reached = placed_volume / (area * height);
+          const double better  = std::max(1.2 * gen_height, height_for(std::min(good_fill, 0.8 * reached)));
+          AssertThrow(false, ExcMessage("Specimen: grain " + std::to_string(n + 1) + " of " +
+                                        std::to_string(grains.size()) + " (d = " + fmt(1e3 * d) +
+                                        " mm) does not fit into the generation region without overlap: the " +
+                                        std::to_string(n) + " placed fill " + fmt(100. * reached, "%.0f") +
+                                        " % of it with their bounding spheres. Raise Specimen/Generation height "
+                                        "(now " + fmt(gen_height) + " m) to " + fmt(better, "%.3g") +
+                                        " m, or place fewer grains."));
+        }
       }
     };
     const auto new_simulation = [&](const Vec3 &hi) {
@@ -407,7 +415,7 @@ namespace interlock::dem
         const Vec3   hi_a{p.box_hi.x, p.box_hi.y, p.box_lo.z + height_a};
         sim = new_simulation(hi_a);
         PlacementGrid grid_a(p.box_lo, hi_a, margin);
-        generate(*sim, lower, p.box_lo, hi_a, grid_a, lower_share);
+        generate(*sim, lower, p.box_lo, hi_a, grid_a, lower_share, margin);
         sim->setup();
         e_rest = p.rest_criterion * mass * g * d_mean;
         deposit(height_a, "deposition of the lower layer");
@@ -545,7 +553,7 @@ namespace interlock::dem
       add_obstacles(*b, grid_b);
       for (const std::size_t k : kept)
         add_grain(*b, layer->body[k], layer->position[k], layer->orientation[k]);
-      generate(*b, upper, lo_b, hi_b, grid_b, upper_share);
+      generate(*b, upper, lo_b, hi_b, grid_b, upper_share, margin);
       sim = std::move(b);
       if (progress)
         progress("specimen: lower layer " + std::string(p.lower_layer ? "reused: " : "") + "tamped to " +
@@ -561,7 +569,7 @@ namespace interlock::dem
       const Vec3 gen_hi{p.box_hi.x, p.box_hi.y, p.box_lo.z + gen_height};
       sim = new_simulation(gen_hi);
       PlacementGrid grid(p.box_lo, gen_hi, margin);
-      generate(*sim, lower, p.box_lo, gen_hi, grid, 1.); // every grain (lower_share = 1)
+      generate(*sim, lower, p.box_lo, gen_hi, grid, 1., 0.); // every grain (lower_share = 1)
     }
     report.n_grains  = sim->clumps().size();
     report.n_spheres = sim->spheres().size();

@@ -47,19 +47,24 @@ namespace interlock::dem
     constexpr double reference_ns_per_sphere_step = 50.;
 
     /**
-     * The estimate's critical step from the clumps themselves, as Simulation::setup() will find
-     * it: each template scaled to the smallest grain, against the stiffest linear contact (with
-     * a sphere or a wall). The grading alone gives √(m/k_n) of an equal sphere, which knows
-     * nothing of the clump's rotation; for the paper tier's 20-sphere clumps rotation sets a
-     * step six times shorter. Nothing changes for other contact laws.
+     * The estimate's critical step from the clumps themselves, as Simulation::setup() computes it
+     * for linear springs: each template scaled to the grading's smallest size (so a lower bound
+     * of setup's value, whose grains are sampled), against the stiffest contact (with a sphere
+     * or a wall). The grading alone gives √(m/k_n) of an equal sphere against the grains' k_n;
+     * for the paper tier the walls' stiffness (about 2.6×) and the clump's rotation (about 2.3×)
+     * make the step 5.9× shorter. For Hertz–Mindlin the estimate stays the grading's (setup()
+     * uses the Rayleigh step there) and nothing is refused on it.
      */
     void clump_critical_step(SpecimenEstimate &e, const std::vector<ClumpBody> &shapes, const double density,
                              const ContactParameters &contact)
     {
+      if (contact.law != "linear")
+        return;
       const double kn = std::max(contact.sphere.normal_stiffness, contact.wall.normal_stiffness);
       const double kt = std::max(contact.sphere.tangential_stiffness, contact.wall.tangential_stiffness);
       if (!(density > 0.) || !(kn > 0. || kt > 0.) || !(e.smallest_grain > 0.))
         return;
+      e.refuses_time_step = true;
       for (const ClumpBody &t : shapes)
       {
         const ClumpBody b    = scaled(t, e.smallest_grain / t.equivalent_diameter());
@@ -232,7 +237,7 @@ namespace interlock::dem
                           prm.contact.sphere.normal_stiffness, reference_ns_per_sphere_step);
       clump_critical_step(estimate, p.shapes, in.density, prm.contact);
       log << "specimen: " << scalped.report.description() << '\n' << estimate.summary() << '\n';
-      if (estimate.critical_time_step > 0.)
+      if (estimate.refuses_time_step)
       {
         // Refused here rather than at setup, after every grain has been generated.
         const double limit = prm.simulation.time_step_safety * estimate.critical_time_step;

@@ -154,8 +154,11 @@ namespace interlock::dem
     double smallest_grain = 0.; ///< m, equivalent diameter
     double largest_grain  = 0.; ///< m
     double smallest_grain_mass   = 0.; ///< kg (0 without a density)
-    double critical_time_step    = 0.; ///< s, √(m_min / k_n) (0 without density and stiffness)
+    /// s: √(m_min / k_n) of the lightest grain as a sphere (0 without density and stiffness);
+    /// the specimen scenario replaces it by the clumps' own step for linear springs
+    double critical_time_step    = 0.;
     std::string critical_origin = "sqrt(m/k_n) of the lightest grain as a sphere"; ///< what sets it
+    bool   refuses_time_step     = false; ///< the step is the clumps' own: a larger time step is refused
     double ns_per_sphere_step    = 0.; ///< the throughput the wall time assumes (0: none)
     double sphere_steps_per_second = 0.; ///< of simulated time: n_spheres / critical step
     double wall_seconds_per_simulated_second = 0.; ///< with the given ns per sphere-step (else 0)

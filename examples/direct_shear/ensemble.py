@@ -45,7 +45,8 @@ FABRIC_SPAN = ("fabric_span_F_zz", "F_zz span")
 # The quantities whose order between configurations pairs.csv reports.
 PAIRED = ["peak_tau_over_sigma_n", "max_dilation", "interface_force_N", FABRIC_SPAN[0]]
 
-# Two-sided 95 % quantiles of Student's t by degrees of freedom (1.96 beyond the table).
+# Two-sided 95 % quantiles of Student's t by degrees of freedom; between and beyond the listed
+# ones the next smaller is used (conservative: 2.000 above 60).
 T_975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262,
          10: 2.228, 11: 2.201, 12: 2.179, 13: 2.160, 14: 2.145, 15: 2.131, 16: 2.120, 17: 2.110,
          18: 2.101, 19: 2.093, 20: 2.086, 25: 2.060, 30: 2.042, 40: 2.021, 60: 2.000}
@@ -165,7 +166,8 @@ def main():
                     continue
                 diffs = [r[0][a][key] - r[0][b][key] for r in runs]
                 m, se = mean_se(diffs)
-                t_stat = m / se if se > 0 else float("nan")
+                # Identical differences (se 0) order the pair as surely as the sign test allows.
+                t_stat = m / se if se > 0 else (math.copysign(math.inf, m) if m != 0 else float("nan"))
                 up, down = sum(d > 0 for d in diffs), sum(d < 0 for d in diffs)
                 p_sign = sign_test_p(up, down)
                 resolved = not math.isnan(t_stat) and abs(t_stat) > t_quantile(n - 1) and p_sign < 0.05
@@ -206,8 +208,10 @@ def main():
     for ax, key, label, scale in [(axes[0], "peak_tau_over_sigma_n", "peak τ/σ_n", 1),
                                   (axes[1], "max_dilation", "max dilation (%)", 100)]:
         for k, t in enumerate(names):
-            values = [scale * r[0][t][key] for r in runs]
-            ax.plot([k] * n, values, "o", color=colour[t], alpha=0.4)
+            values = [scale * r[0][t][key] for r in runs if key in r[0][t]]
+            if not values:
+                continue
+            ax.plot([k] * len(values), values, "o", color=colour[t], alpha=0.4)
             m, se = mean_se(values)
             ax.errorbar([k + 0.2], [m], yerr=[se], fmt="s", color=colour[t], capsize=4)
         ax.set_xticks(range(len(names)))

@@ -58,12 +58,14 @@ set_case() { # NAME EXPECTED_MESSAGE ARGUMENTS-AFTER-THE-FILE...
   "$exe" "$dir/input.prm" "$@" > "$dir/stdout" 2> "$dir/stderr"
   refused "$name" $? "$expect" "$dir/stderr" "$dir/out/summary.txt" "$dir/out/series.csv" "$dir/out/spheres.csv"
 }
-set_case set_unknown_entry "No entry with name <Time stepp>" --set "Simulation/Time stepp=2e-6"
+set_case set_unknown_entry "--set 'Simulation/Time stepp=2e-6': No entry with name <Time stepp>" \
+  --set "Simulation/Time stepp=2e-6"
 set_case set_unknown_subsection "no such subsection to be entered: Simulaton" --set "Simulaton/Time step=2e-6"
 set_case set_off_pattern "does not match the given pattern" --set "Simulation/Time step=fast"
 set_case set_without_value "give SUBSECTION/ENTRY=VALUE" --set "Simulation/Time step"
 set_case set_applied "exceeds Simulation/Time step safety" --set "Simulation/Time step=1e-4"
 set_case stray_argument "unexpected argument 'extra.prm'" extra.prm
+set_case set_without_argument "--set needs SUBSECTION/ENTRY=VALUE" --set
 
 # An override that runs: the output directory and end time from the command line, recorded in
 # used_parameters.prm; the file's own Output directory stays empty.

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# examples/direct_shear/ensemble.py on three hand-made runs whose statistics are worked out by
-# hand below, and its bad-input paths. Usage: ensemble_runs.sh SOURCE_DIR
+# examples/direct_shear/ensemble.py on six hand-made runs (and three of them) whose statistics
+# are worked out by hand below, and its bad-input paths. Usage: ensemble_runs.sh SOURCE_DIR
 set -uo pipefail
 root=$1
 source "$root/tests/check_helpers.sh"
@@ -57,7 +57,7 @@ check "its t = 20.555" near "$(value "$pairs" $key 6)" 20.555 2e-3
 check "sign test p 0.03125" near "$(value "$pairs" $key 9)" 0.03125 1e-9
 check "TG1 above in 6 of 6 runs: resolved" test "$(value "$pairs" $key 7,8,10)" == "6,0,1"
 key=TG1_6.7kPa,unreinforced_6.7kPa,max_dilation
-check "paired dilation difference 0" awk -F, "/^$key,/{exit !(\$4 ^ 2 < 1e-18)}" "$pairs"
+check "paired dilation difference 0" awk -F, "/^$key,/{found = 1; ok = \$4 ^ 2 < 1e-18} END{exit !(found && ok)}" "$pairs"
 check "dilation: 2 runs above, 4 below, p 0.6875, not resolved" test "$(value "$pairs" $key 7-10)" == "2,4,0.6875,0"
 check "ensemble.md has both tables" bash -c "grep -q 'Paired differences' '$out/ensemble.md' && grep -q '^| TG1_6.7kPa |' '$out/ensemble.md'"
 for f in ensemble_peaks ensemble_curves; do

@@ -2,7 +2,8 @@
 # The specimen scenario as CI runs it: a short preparation writes the saved state, the VTU
 # files, the generated grading and a summary with porosity and unit weight; bad input (a
 # missing template file, an impossible unit weight, a layer above the box, a compaction friction
-# that is not a number) fails with a message naming the entry,
+# that is not a number, a time step above the clumps' critical step, a generation region too
+# low for the grains) fails with a message naming the entry,
 # a non-zero exit, FAILED.txt and no summary.
 #   specimen_runs.sh INTERLOCK_EXECUTABLE REPOSITORY_ROOT
 set -u
@@ -58,5 +59,18 @@ prm=$(make_prm badfriction "/subsection Specimen/,/^end\$/ s|^end\$|  set Compac
 "$exe" "$prm" > "$work/badfriction.log" 2>&1
 refused "compaction friction that is not a number" $? "Specimen/Compaction friction = 'low' is invalid" \
   "$work/badfriction.log" "$work/badfriction/summary.txt"
+
+# Refused before any grain is generated: a time step above the safety x the clumps' own critical
+# step (the rotation or translation of the smallest grain as a clump), and a generation region
+# the grains' bounding spheres would fill beyond random placement's jamming limit.
+prm=$(make_prm longstep)
+"$exe" "$prm" --set "Simulation/Time step=1e-3" > "$work/longstep.log" 2>&1
+refused "time step above the clumps' critical step" $? "of the smallest grain as a clump of" \
+  "$work/longstep.log" "$work/longstep/summary.txt" "$work/longstep/specimen.h5"
+check "  refused before generating" bash -c "! grep -q 'generating' '$work/longstep.log'"
+prm=$(make_prm lowregion)
+"$exe" "$prm" --set "Specimen/Generation height=0.002" > "$work/lowregion.log" 2>&1
+refused "generation region too low" $? "random placement jams. Set Specimen/Generation height to" \
+  "$work/lowregion.log" "$work/lowregion/summary.txt" "$work/lowregion/specimen.h5"
 
 finish "app.specimen"

@@ -394,8 +394,9 @@ TEST(Specimen, TooLowAGenerationRegionIsRefusedWithTheHeightThatFits)
   std::vector<std::string> lines;
   prepare_specimen(p, grain_contacts(), grain_settings(), report, [&](const std::string &l) { lines.push_back(l); });
   EXPECT_EQ(report.n_grains, 80u);
-  const auto generating = std::find_if(lines.begin(), lines.end(),
-                                       [](const std::string &l) { return l.find("generating 80 grains") != std::string::npos; });
+  const auto generating = std::find_if(lines.begin(), lines.end(), [](const std::string &l) {
+    return l.find("generating 80 grains") != std::string::npos;
+  });
   ASSERT_NE(generating, lines.end());
   // The suggestion is printed to three digits: the fill at that height within 1 %.
   const std::size_t fill_at = generating->find("fill ");
