@@ -221,15 +221,15 @@ namespace interlock::dem
     std::vector<std::size_t>               order(p.diameters.size());
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](auto a, auto b) { return p.diameters[a] > p.diameters[b]; });
-    double max_bound = 0.;
+    // The largest bounding radius per diameter, and the mean bounding-sphere volume of a grain
+    // of diameter d, bound_volume_per_d3 d³ (its shape is drawn uniformly from the templates).
+    double max_bound = 0., bound_volume_per_d3 = 0.;
     for (const ClumpBody &s : p.shapes)
-      max_bound = std::max(max_bound, s.bounding_radius() / s.equivalent_diameter());
-    // The mean bounding-sphere volume of a grain of diameter d is bound_volume_per_d3 d³ (its shape
-    // is drawn uniformly from the templates).
-    double bound_volume_per_d3 = 0.;
-    for (const ClumpBody &s : p.shapes)
-      bound_volume_per_d3 +=
-        4. / 3. * M_PI * std::pow(s.bounding_radius() / s.equivalent_diameter(), 3) / p.shapes.size();
+    {
+      const double bound = s.bounding_radius() / s.equivalent_diameter();
+      max_bound = std::max(max_bound, bound);
+      bound_volume_per_d3 += 4. / 3. * M_PI * bound * bound * bound / p.shapes.size();
+    }
     const double d_max  = p.diameters[order.front()];
     const double margin = 2. * max_bound * d_max;
 

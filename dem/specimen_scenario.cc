@@ -53,32 +53,27 @@ namespace interlock::dem
      * or a wall). The grading alone gives √(m/k_n) of an equal sphere against the grains' k_n;
      * for the paper tier the walls' stiffness (about 2.6×) and the clump's rotation (about 2.3×)
      * make the step 5.9× shorter. For Hertz–Mindlin the estimate stays the grading's (setup()
-     * uses the Rayleigh step there) and nothing is refused on it.
+     * uses the Rayleigh step there). Returns whether the step is now the clumps' own, so that a
+     * larger time step can be refused on it.
      */
-    void clump_critical_step(SpecimenEstimate &e, const std::vector<ClumpBody> &shapes, const double density,
+    bool clump_critical_step(SpecimenEstimate &e, const std::vector<ClumpBody> &shapes, const double density,
                              const ContactParameters &contact)
     {
-      if (contact.law != "linear")
-        return;
       const double kn = std::max(contact.sphere.normal_stiffness, contact.wall.normal_stiffness);
       const double kt = std::max(contact.sphere.tangential_stiffness, contact.wall.tangential_stiffness);
-      if (!(density > 0.) || !(kn > 0. || kt > 0.) || !(e.smallest_grain > 0.))
-        return;
-      e.refuses_time_step = true;
+      if (contact.law != "linear" || !(density > 0.) || !(kn > 0. || kt > 0.) || !(e.smallest_grain > 0.))
+        return false;
       for (const ClumpBody &t : shapes)
       {
         const ClumpBody b    = scaled(t, e.smallest_grain / t.equivalent_diameter());
         const double    mass = density * b.solid_volume;
         bool            rotational = false;
         const double    dt = b.critical_step(mass, (mass / b.volume) * b.principal_moments, kn, kt, &rotational);
-        if (e.critical_time_step > 0. && dt >= e.critical_time_step)
-          continue;
-        e.critical_time_step = dt;
-        e.critical_origin    = std::string(rotational ? "the rotation" : "the translation") +
-                            " of the smallest grain as a clump of '" + t.name + "'";
+        if (e.critical_time_step <= 0. || dt < e.critical_time_step)
+          e.set_critical_step(dt, std::string(rotational ? "the rotation" : "the translation") +
+                                    " of the smallest grain as a clump of '" + t.name + "'");
       }
-      e.sphere_steps_per_second = e.n_spheres / e.critical_time_step;
-      e.wall_seconds_per_simulated_second = e.sphere_steps_per_second * e.ns_per_sphere_step * 1e-9;
+      return true;
     }
   } // namespace
 
@@ -235,9 +230,9 @@ namespace interlock::dem
         estimate_specimen(scalped.curve, size.x * size.y * size.z, n_est,
                           static_cast<unsigned int>(std::lround(spheres_per_grain)), in.density,
                           prm.contact.sphere.normal_stiffness, reference_ns_per_sphere_step);
-      clump_critical_step(estimate, p.shapes, in.density, prm.contact);
+      const bool clumps_set_step = clump_critical_step(estimate, p.shapes, in.density, prm.contact);
       log << "specimen: " << scalped.report.description() << '\n' << estimate.summary() << '\n';
-      if (estimate.refuses_time_step)
+      if (clumps_set_step)
       {
         // Refused here rather than at setup, after every grain has been generated.
         const double limit = prm.simulation.time_step_safety * estimate.critical_time_step;

@@ -238,6 +238,14 @@ namespace interlock::dem
     return n;
   }
 
+  void SpecimenEstimate::set_critical_step(const double dt, const std::string &origin)
+  {
+    critical_time_step                = dt;
+    critical_origin                   = origin;
+    sphere_steps_per_second           = n_spheres / dt;
+    wall_seconds_per_simulated_second = sphere_steps_per_second * ns_per_sphere_step * 1e-9;
+  }
+
   std::string SpecimenEstimate::summary() const
   {
     char text[800];
@@ -272,11 +280,8 @@ namespace interlock::dem
       e.smallest_grain_mass = density * sphere_volume(e.smallest_grain);
     if (density > 0. && normal_stiffness > 0.)
     {
-      e.critical_time_step      = std::sqrt(e.smallest_grain_mass / normal_stiffness);
-      e.sphere_steps_per_second = e.n_spheres / e.critical_time_step;
       e.ns_per_sphere_step = ns_per_sphere_step;
-      if (ns_per_sphere_step > 0.)
-        e.wall_seconds_per_simulated_second = e.sphere_steps_per_second * ns_per_sphere_step * 1e-9;
+      e.set_critical_step(std::sqrt(e.smallest_grain_mass / normal_stiffness), e.critical_origin);
     }
     return e;
   }

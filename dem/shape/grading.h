@@ -158,10 +158,11 @@ namespace interlock::dem
     /// the specimen scenario replaces it by the clumps' own step for linear springs
     double critical_time_step    = 0.;
     std::string critical_origin = "sqrt(m/k_n) of the lightest grain as a sphere"; ///< what sets it
-    bool   refuses_time_step     = false; ///< the step is the clumps' own: a larger time step is refused
     double ns_per_sphere_step    = 0.; ///< the throughput the wall time assumes (0: none)
     double sphere_steps_per_second = 0.; ///< of simulated time: n_spheres / critical step
     double wall_seconds_per_simulated_second = 0.; ///< with the given ns per sphere-step (else 0)
+    /** Set the critical step (s) and what sets it; the sphere-steps and wall time follow. */
+    void set_critical_step(double dt, const std::string &origin);
     /** A few lines for the run log, with the counts and the cost. */
     std::string summary() const;
   };

@@ -18,7 +18,6 @@ resolve. Writes into OUTPUT_DIRECTORY:
   ensemble_peaks.png   peak tau/sigma_n and max dilation of every run, with mean +- s.e.
   ensemble_curves.png  mean tau/sigma_n and normal strain against shear strain, +- s.e. bands
 """
-import csv
 import math
 import os
 import sys
@@ -27,6 +26,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from plot_direct_shear import read_csv  # noqa: E402  (beside this script)
 
 # Quantities of summary.csv, with the label the tables give them.
 QUANTITIES = [
@@ -69,22 +70,6 @@ def sign_test_p(up, down):
 
 def fail(message):
     sys.exit("ensemble: " + message)
-
-
-def read_csv(path):
-    """Rows of a CSV file with '#' comment lines, as dicts of floats (or strings)."""
-    with open(path) as f:
-        lines = [line for line in f if not line.startswith("#")]
-    rows = []
-    for row in csv.DictReader(lines):
-        parsed = {}
-        for key, value in row.items():
-            try:
-                parsed[key] = float(value)
-            except (TypeError, ValueError):
-                parsed[key] = value
-        rows.append(parsed)
-    return rows
 
 
 def mean_se(values):
