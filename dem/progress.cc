@@ -1,7 +1,11 @@
 #include <dem/progress.h>
 
+#include <dem/format.h>
+
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <unistd.h>
 
 namespace interlock::dem
@@ -52,5 +56,55 @@ namespace interlock::dem
     std::snprintf(line, sizeof(line), "%s done: %llu steps in %.1f s", label_.c_str(),
                   static_cast<unsigned long long>(total_), elapsed_seconds());
     out_ << (terminal_ ? "\r" : "") << line << "            \n" << std::flush;
+  }
+
+  PhaseProgress::PhaseProgress(std::function<void(const std::string &)> out, const double interval_seconds)
+    : out_(std::move(out))
+    , interval_(interval_seconds)
+  {}
+
+  bool PhaseProgress::due(const double wall_seconds) const
+  {
+    return out_ && wall_seconds - last_wall_ >= interval_;
+  }
+
+  void PhaseProgress::report(const double wall, const std::string &phase, const double time, const std::uint64_t steps,
+                             const double e_kin, const double e_rest, double remaining, const bool at_rest)
+  {
+    if (!out_)
+      return;
+    // Rates over the interval since the last line of the same phase (and the same simulation).
+    const bool   same       = phase == last_phase_ && time > last_time_ && steps > last_steps_;
+    const double wall_span  = wall - last_wall_;
+    const double steps_rate = same && wall_span > 0. ? (steps - last_steps_) / wall_span : 0.;
+    if (at_rest && e_kin > e_rest)
+    {
+      if (same && e_kin < last_e_kin_)
+      {
+        // E = E_last exp(−k (t − t_last)): the time to come down to e_rest at that rate.
+        const double k = std::log(last_e_kin_ / e_kin) / (time - last_time_);
+        remaining      = std::max(remaining, std::log(e_kin / e_rest) / k);
+      }
+      else
+        remaining = std::numeric_limits<double>::infinity();
+    }
+    std::string line = "specimen: " + phase + ": t = " + fmt(time, "%.3f") + " s simulated";
+    if (steps_rate > 0.)
+      line += ", " + fmt(steps_rate, "%.0f") + " steps/s";
+    line += ", kinetic energy " + fmt(e_kin, "%.3g") + " J (at rest below " + fmt(e_rest, "%.3g") + " J)";
+    if (same && std::isfinite(remaining))
+    {
+      // Wall seconds per simulated second over the interval.
+      const double eta = remaining * wall_span / (time - last_time_);
+      line += ", ETA ~" + (eta < 120.    ? fmt(eta, "%.0f") + " s"
+                           : eta < 7200. ? fmt(eta / 60., "%.1f") + " min"
+                                         : fmt(eta / 3600., "%.1f") + " h");
+    }
+    out_(line);
+    last_wall_  = wall;
+    last_phase_ = phase;
+    last_time_  = time;
+    last_e_kin_ = e_kin;
+    last_steps_ = steps;
   }
 } // namespace interlock::dem

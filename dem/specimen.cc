@@ -1,11 +1,14 @@
 #include <dem/specimen.h>
 #include <dem/format.h>
+#include <dem/progress.h>
 
 #include <deal.II/base/exceptions.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <random>
@@ -361,11 +364,19 @@ namespace interlock::dem
     const double dt      = settings.time_step;
     const std::uint64_t block = std::max<std::uint64_t>(100, static_cast<std::uint64_t>(0.002 / dt));
     std::unique_ptr<Simulation> sim;
-    const auto check_time = [&](const char *phase) {
+    // After each block of steps: the time limit, and a progress line every 30 s of wall time
+    // (PhaseProgress::report() for @p remaining and @p at_rest).
+    const auto   start_wall = std::chrono::steady_clock::now();
+    PhaseProgress phase_progress(progress);
+    const auto check_time = [&](const char *phase, const double remaining, const bool at_rest) {
       AssertThrow(elapsed + sim->time() <= p.max_time,
                   ExcMessage("Specimen: " + std::string(phase) + " did not finish within Specimen/Maximum time = " +
                              fmt(p.max_time) + " s of simulated time (kinetic energy " + fmt(kinetic_energy(*sim)) +
                              " J, at rest below " + fmt(e_rest) + " J). Raise it, or raise the local damping."));
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_wall).count();
+      if (phase_progress.due(wall))
+        phase_progress.report(wall, phase, elapsed + sim->time(), sim->step_number(), kinetic_energy(*sim), e_rest,
+                              std::max(0., remaining), at_rest);
     };
     // (2) Deposition until at rest (after the grains have had time to fall from @p height).
     const auto deposit = [&](const double height, const char *phase) {
@@ -373,7 +384,7 @@ namespace interlock::dem
       while (sim->time() < fall_time || kinetic_energy(*sim) > e_rest)
       {
         sim->run_steps(block);
-        check_time(phase);
+        check_time(phase, fall_time - sim->time(), true);
       }
     };
     // At rest when E_kin < rest_criterion × (mass of the grains in the box) g d̄.
@@ -458,7 +469,7 @@ namespace interlock::dem
           while (tamper.vertex(0).z > z_level && stress() < p.max_platen_stress)
           {
             sim->run_steps(fine);
-            check_time("tamping of the lower layer");
+            check_time("tamping of the lower layer", (tamper.vertex(0).z - z_level) / p.platen_speed, false);
           }
           tamper.velocity      = {};
           made->tamping_stress = stress();
@@ -474,7 +485,7 @@ namespace interlock::dem
           while (sim->time() - t1 < 0.01 || kinetic_energy(*sim) > e_rest)
           {
             sim->run_steps(block);
-            check_time("settling of the tamped lower layer");
+            check_time("settling of the tamped lower layer", 0.01 - (sim->time() - t1), true);
           }
         }
         else
@@ -607,8 +618,12 @@ namespace interlock::dem
     for (;;)
     {
       sim->run_steps(fine);
-      check_time("compaction");
       const double n = platen_porosity(*sim, p.box_lo, p.box_hi);
+      // The platen's travel left to the target: n = 1 − V_s / (A h) at height h.
+      const double h = platen.vertex(0).z - p.box_lo.z;
+      check_time("compaction", p.target_porosity > 0. ? h * (n - p.target_porosity) / (1. - p.target_porosity) /
+                                                          p.platen_speed
+                                                      : std::numeric_limits<double>::infinity(), false);
       if (p.target_porosity > 0. ? n <= p.target_porosity : stress() >= contact_stress)
         break;
       AssertThrow(stress() <= p.max_platen_stress,
@@ -627,7 +642,7 @@ namespace interlock::dem
     while (sim->time() - t1 < 0.02 || kinetic_energy(*sim) > e_rest)
     {
       sim->run_steps(block);
-      check_time("settling after compaction");
+      check_time("settling after compaction", 0.02 - (sim->time() - t1), true);
     }
     // The grains settle a little once friction is back: let the platen follow them down
     // until it carries them again, so that the porosity from its height is the specimen's.
@@ -635,7 +650,7 @@ namespace interlock::dem
     while (stress() < contact_stress)
     {
       sim->run_steps(fine);
-      check_time("settling after compaction");
+      check_time("settling after compaction", std::numeric_limits<double>::infinity(), false);
     }
     platen.velocity = {};
     report.total_time          = elapsed + sim->time();

@@ -4,14 +4,17 @@
 #include "test_helpers.h"
 
 #include <dem/format.h>
+#include <dem/progress.h>
 #include <dem/specimen.h>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -402,6 +405,51 @@ TEST(Specimen, TooLowAGenerationRegionIsRefusedWithTheHeightThatFits)
   const std::size_t fill_at = generating->find("fill ");
   ASSERT_NE(fill_at, std::string::npos) << *generating;
   EXPECT_NEAR(std::stod(generating->substr(fill_at + 5)), 30., 0.3) << *generating;
+}
+
+// The progress of a phase without a known end (PhaseProgress), on a wall clock running 600 times
+// slower than the simulation (a line every 60 s for 0.1 s simulated): a deposit's kinetic energy
+// decaying as E = exp(−t / 0.05 s) J comes down to 1e-6 J at t = 0.05 ln(1e6) s, so at t = 0.3 s
+// the ETA, from two lines' decay rate, is 600 × 0.05 (ln 1e6 − 6) = 234.5 s of wall time; a
+// platen with 0.1 s of travel left needs 60 s; a settling already at rest but with 0.05 s of its
+// minimum time left, 30 s. No ETA on the first line of a phase (no rates yet), while the energy
+// rises, or where the phase cannot tell (infinity).
+TEST(Specimen, PhaseProgressEstimatesTheTimeLeft)
+{
+  std::vector<std::string> lines;
+  PhaseProgress            progress([&](const std::string &l) { lines.push_back(l); }, 30.);
+  const auto eta = [&](const std::size_t k) { // in seconds; -1 where none is printed
+    const std::size_t at = lines.at(k).find("ETA ~");
+    if (at == std::string::npos)
+      return -1.;
+    std::size_t used = 0;
+    const double x   = std::stod(lines[k].substr(at + 5), &used);
+    return lines[k].compare(at + 5 + used, 4, " min") == 0 ? 60. * x : x;
+  };
+  const auto   energy = [](const double t) { return std::exp(-t / 0.05); };
+  const double inf    = std::numeric_limits<double>::infinity();
+
+  EXPECT_FALSE(progress.due(29.));
+  ASSERT_TRUE(progress.due(30.));
+  progress.report(60., "deposition", 0.1, 1000, 0.1 * energy(0.1), 1e-6, 0., true); // still falling
+  EXPECT_FALSE(progress.due(89.));
+  progress.report(120., "deposition", 0.2, 2000, energy(0.2), 1e-6, 0., true);        // rising
+  progress.report(180., "deposition", 0.3, 3000, energy(0.3), 1e-6, 0., true);        // decaying
+  progress.report(240., "compaction", 0.4, 4000, 1e-3, 1e-6, 0.1, false);             // a new phase
+  progress.report(300., "compaction", 0.5, 5000, 1e-3, 1e-6, 0.1, false);
+  progress.report(360., "compaction", 0.6, 6000, 1e-3, 1e-6, inf, false);             // no target
+  progress.report(420., "settling", 0.7, 7000, 1e-7, 1e-6, 0.05, true);
+  progress.report(480., "settling", 0.8, 8000, 1e-7, 1e-6, 0.05, true);               // at rest
+  ASSERT_EQ(lines.size(), 8u);
+  EXPECT_LT(eta(0), 0.) << lines[0];
+  EXPECT_LT(eta(1), 0.) << lines[1];
+  EXPECT_NEAR(eta(2), 600. * 0.05 * (std::log(1e6) - 6.), 3.) << lines[2]; // printed to 0.1 min
+  EXPECT_NE(lines[2].find("17 steps/s"), std::string::npos) << lines[2];   // 1000 steps in 60 s
+  EXPECT_NE(lines[2].find("specimen: deposition: t = 0.300 s simulated"), std::string::npos) << lines[2];
+  EXPECT_LT(eta(3), 0.) << lines[3];
+  EXPECT_NEAR(eta(4), 60., 0.5) << lines[4];
+  EXPECT_LT(eta(5), 0.) << lines[5];
+  EXPECT_NEAR(eta(7), 30., 0.5) << lines[7];
 }
 
 // A target looser than the deposit: the platen cannot loosen it, so the preparation warns and
