@@ -58,8 +58,10 @@ namespace interlock::dem
     out_ << (terminal_ ? "\r" : "") << line << "            \n" << std::flush;
   }
 
-  PhaseProgress::PhaseProgress(std::function<void(const std::string &)> out, const double interval_seconds)
+  PhaseProgress::PhaseProgress(std::function<void(const std::string &)> out, const std::string &label,
+                               const double interval_seconds)
     : out_(std::move(out))
+    , label_(label)
     , interval_(interval_seconds)
   {}
 
@@ -88,7 +90,7 @@ namespace interlock::dem
       else
         remaining = std::numeric_limits<double>::infinity();
     }
-    std::string line = "specimen: " + phase + ": t = " + fmt(time, "%.3f") + " s simulated";
+    std::string line = label_ + ": " + phase + ": t = " + fmt(time, "%.3f") + " s simulated";
     if (steps_rate > 0.)
       line += ", " + fmt(steps_rate, "%.0f") + " steps/s";
     line += ", kinetic energy " + fmt(e_kin, "%.3g") + " J (at rest below " + fmt(e_rest, "%.3g") + " J)";

@@ -37,7 +37,7 @@ namespace interlock::dem
   /**
    * Progress of a phase that runs until a state is reached rather than for a number of steps
    * (a deposit settling until at rest, a platen travelling to a porosity): a plain line every
-   * @p interval seconds of wall time with the simulated time, the steps per second, the kinetic
+   * @p interval seconds of wall time, "<label>: <phase>: ...", with the simulated time, the steps per second, the kinetic
    * energy against the rest threshold and, where it can be estimated, the wall time left.
    *
    * The wall clock is passed in, so that the estimate can be tested; due() tells the caller
@@ -46,7 +46,8 @@ namespace interlock::dem
   class PhaseProgress
   {
   public:
-    PhaseProgress(std::function<void(const std::string &)> out, double interval_seconds = 30.);
+    PhaseProgress(std::function<void(const std::string &)> out, const std::string &label,
+                  double interval_seconds = 30.);
     /** Whether a line is due at @p wall_seconds (seconds on any one clock). */
     bool due(double wall_seconds) const;
     /**
@@ -62,6 +63,7 @@ namespace interlock::dem
 
   private:
     std::function<void(const std::string &)> out_;
+    std::string                              label_;
     double                                   interval_;
     double                                   last_wall_ = 0.;
     // At the last line, for the rates over the interval since (a new phase starts afresh).

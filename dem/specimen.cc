@@ -367,7 +367,7 @@ namespace interlock::dem
     // After each block of steps: the time limit, and a progress line every 30 s of wall time
     // (PhaseProgress::report() for @p remaining and @p at_rest).
     const auto   start_wall = std::chrono::steady_clock::now();
-    PhaseProgress phase_progress(progress);
+    PhaseProgress phase_progress(progress, "specimen");
     const auto check_time = [&](const char *phase, const double remaining, const bool at_rest) {
       AssertThrow(elapsed + sim->time() <= p.max_time,
                   ExcMessage("Specimen: " + std::string(phase) + " did not finish within Specimen/Maximum time = " +

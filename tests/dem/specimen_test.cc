@@ -417,7 +417,7 @@ TEST(Specimen, TooLowAGenerationRegionIsRefusedWithTheHeightThatFits)
 TEST(Specimen, PhaseProgressEstimatesTheTimeLeft)
 {
   std::vector<std::string> lines;
-  PhaseProgress            progress([&](const std::string &l) { lines.push_back(l); }, 30.);
+  PhaseProgress            progress([&](const std::string &l) { lines.push_back(l); }, "specimen", 30.);
   const auto eta = [&](const std::size_t k) { // in seconds; -1 where none is printed
     const std::size_t at = lines.at(k).find("ETA ~");
     if (at == std::string::npos)
